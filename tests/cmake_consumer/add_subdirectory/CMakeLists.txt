@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.21)
+project(bimanual_consumer_add_subdirectory LANGUAGES CXX)
+add_subdirectory("${BIMANUAL_SOURCE_DIR}" bimanual)
+if(BIMANUAL_BUILD_TESTS OR BIMANUAL_BUILD_EXAMPLES OR BIMANUAL_INSTALL)
+  message(FATAL_ERROR "bimanual built tests, examples or install rules as a subproject")
+endif()
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE bimanual::bimanual)

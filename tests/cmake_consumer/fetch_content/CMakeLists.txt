@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.21)
+project(bimanual_consumer_fetch_content LANGUAGES CXX)
+include(FetchContent)
+FetchContent_Declare(bimanual SOURCE_DIR "${BIMANUAL_SOURCE_DIR}")
+FetchContent_MakeAvailable(bimanual)
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE bimanual::bimanual)

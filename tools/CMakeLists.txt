@@ -1,0 +1,11 @@
+# Command-line tools: every tools/<name>.cpp is the program <name>.
+file(GLOB _tools CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+foreach(_tool IN LISTS _tools)
+  get_filename_component(_name "${_tool}" NAME_WE)
+  add_executable(${_name} "${_tool}")
+  target_link_libraries(${_name} PRIVATE bimanual::bimanual)
+  target_compile_definitions(${_name} PRIVATE BIMANUAL_SKILLS_DIR="${BIMANUAL_SKILLS_DIR}")
+  if(BIMANUAL_INSTALL)
+    install(TARGETS ${_name} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+  endif()
+endforeach()
