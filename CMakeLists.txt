@@ -21,6 +21,13 @@ option(BIMANUAL_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 
 include(GNUInstallDirs)
 
+# Sanitizers for this project's own tests and tools (top level only), e.g. "address,undefined".
+set(BIMANUAL_SANITIZE "" CACHE STRING "Sanitizers for tests and tools, e.g. address,undefined")
+if(BIMANUAL_SANITIZE AND PROJECT_IS_TOP_LEVEL)
+  add_compile_options(-fsanitize=${BIMANUAL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${BIMANUAL_SANITIZE})
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 

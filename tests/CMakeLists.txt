@@ -33,6 +33,12 @@ foreach(_dir IN LISTS _suite_dirs)
   endif()
 endforeach()
 
+# The tools suite runs the built command-line programs: build them first.
+get_property(_tool_targets GLOBAL PROPERTY BIMANUAL_TOOL_TARGETS)
+if(TARGET bimanual_tests_tools AND _tool_targets)
+  add_dependencies(bimanual_tests_tools ${_tool_targets})
+endif()
+
 # The rules core (core/, graph/, planning rules, update and subgoals) built as engines build it:
 # no exceptions, no RTTI.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
