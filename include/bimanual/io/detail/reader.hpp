@@ -144,12 +144,12 @@ class node {
   }
   /// An integer (a JSON number with no fractional part that fits in 64 bits).
   [[nodiscard]] std::int64_t integer() const {
-    if (j_->is_number_integer()) return j_->get<std::int64_t>();
-    if (j_->is_number_unsigned()) {
+    if (j_->is_number_unsigned()) {  // nlohmann counts unsigned values as integers too: check them first
       const auto u = j_->get<std::uint64_t>();
       if (u > static_cast<std::uint64_t>(INT64_MAX)) fail("an integer that fits in 64 bits");
       return static_cast<std::int64_t>(u);
     }
+    if (j_->is_number_integer()) return j_->get<std::int64_t>();
     fail("an integer");
   }
   /// A position [x, y, z] of three finite numbers.
@@ -184,16 +184,116 @@ inline std::string line_column(std::string_view text, std::size_t pos) {
   return "line " + std::to_string(line) + ", column " + std::to_string(col);
 }
 
-/// Parses `text` (from `file`) into JSON; invalid JSON is a parse_error at "$" naming line and column.
-inline nlohmann::json parse_json(std::string_view text, const std::string& file) {
-  try {
-    return nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
+/// Builds a document from nlohmann's SAX events while tracking the JSONPath of the value being read,
+/// so that a number too large for a double and a repeated key are rejected at their own path.
+class locating_sax final : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  /// Fills `root`; errors name `file` and positions in `text`.
+  locating_sax(nlohmann::json& root, std::string_view text, const std::string& file) : root_(&root), text_(text), file_(&file) {}
+
+  bool null() override { return value(nullptr); }
+  bool boolean(bool v) override { return value(v); }
+  bool number_integer(number_integer_t v) override { return value(v); }
+  bool number_unsigned(number_unsigned_t v) override { return value(v); }
+  bool number_float(number_float_t v, const string_t&) override { return value(v); }
+  bool string(string_t& v) override { return value(std::move(v)); }
+  bool binary(binary_t& v) override { return value(nlohmann::json::binary(v)); }
+  bool start_object(std::size_t) override { return open(nlohmann::json::object(), false); }
+  bool key(string_t& k) override {
+    frame& f = stack_.back();
+    const bool repeated = f.container->contains(k);
+    f.key = std::move(k);
+    if (repeated) {
+      error_ = bimanual::parse_error(*file_, path(), "each key at most once in an object",
+                                     "a second \"" + f.key + "\"");
+      return false;
+    }
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(nlohmann::json::array(), true); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t position, const std::string& last_token, const nlohmann::json::exception& ex) override {
+    const std::string where = line_column(text_, position ? position - 1 : 0);
+    if (ex.id == 406) {  // a number that does not fit in a double
+      error_ = bimanual::parse_error(*file_, path(), "a finite number",
+                                     "the number " + last_token + ", out of range, at " + where);
+      return false;
+    }
+    std::string what = ex.what();
     const auto colon = what.rfind(": ");
     const std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
-    throw parse_error(file, "$", "valid JSON", "invalid JSON at " + line_column(text, e.byte ? e.byte - 1 : 0) + " (" + reason + ")");
+    error_ = bimanual::parse_error(*file_, "$", "valid JSON", "invalid JSON at " + where + " (" + reason + ")");
+    return false;
   }
+
+  /// The error that stopped the parse, if any.
+  [[nodiscard]] const std::optional<bimanual::parse_error>& error() const noexcept { return error_; }
+
+ private:
+  struct frame {
+    nlohmann::json* container;
+    bool is_array;
+    std::size_t index = 0;
+    std::string key;
+  };
+
+  /// The JSONPath of the value about to be read.
+  [[nodiscard]] std::string path() const {
+    std::string p = "$";
+    for (const frame& f : stack_) p += f.is_array ? "[" + std::to_string(f.index) + "]" : "." + f.key;
+    return p;
+  }
+  /// Stores `v` at the current position and returns where it went.
+  nlohmann::json* place(nlohmann::json&& v) {
+    if (stack_.empty()) {
+      *root_ = std::move(v);
+      return root_;
+    }
+    frame& f = stack_.back();
+    if (f.is_array) {
+      f.container->push_back(std::move(v));
+      ++f.index;
+      return &f.container->back();
+    }
+    return &((*f.container)[f.key] = std::move(v));
+  }
+  bool value(nlohmann::json&& v) {
+    (void)place(std::move(v));
+    return true;
+  }
+  bool open(nlohmann::json&& empty, bool is_array) {
+    nlohmann::json* at = place(std::move(empty));
+    // The index of an array element counts it once it is placed; keep the element's own index for paths inside it.
+    if (!stack_.empty() && stack_.back().is_array) --stack_.back().index;
+    stack_.push_back(frame{at, is_array, 0, {}});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    if (!stack_.empty() && stack_.back().is_array) ++stack_.back().index;
+    return true;
+  }
+
+  nlohmann::json* root_;
+  std::string_view text_;
+  const std::string* file_;
+  std::vector<frame> stack_;
+  std::optional<bimanual::parse_error> error_;
+};
+
+/// Parses `text` (from `file`) into JSON. Invalid JSON is a parse_error at "$" naming the line and
+/// column; a number too large for a double (such as 1e999) is a parse_error at its own JSON path; a
+/// key repeated within one object is a parse_error at the repeated key's path.
+[[nodiscard]] inline nlohmann::json parse_json(std::string_view text, const std::string& file) {
+  nlohmann::json root;
+  locating_sax sax(root, text, file);
+  const bool ok = nlohmann::json::sax_parse(text.begin(), text.end(), &sax);
+  if (!ok) {
+    if (sax.error()) throw *sax.error();
+    throw bimanual::parse_error(file, "$", "valid JSON", "invalid JSON");
+  }
+  return root;
 }
 
 /// Reads the whole file at `path`; a file that cannot be read is a file_error.
