@@ -18,6 +18,7 @@ option(BIMANUAL_BUILD_TESTS "Build the bimanual tests" ${PROJECT_IS_TOP_LEVEL})
 option(BIMANUAL_BUILD_EXAMPLES "Build the bimanual examples and tools" ${PROJECT_IS_TOP_LEVEL})
 option(BIMANUAL_BUILD_BENCHMARKS "Build the benchmarks when Google Benchmark is found" ${PROJECT_IS_TOP_LEVEL})
 option(BIMANUAL_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+option(BIMANUAL_BUILD_OPENAI "Build bimanual::openai, the OpenAI-compatible client over libcurl" ON)
 
 include(GNUInstallDirs)
 
@@ -39,6 +40,11 @@ target_include_directories(bimanual INTERFACE
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_link_libraries(bimanual INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# The compiled parts (the libcurl client), each its own target.
+if(BIMANUAL_BUILD_OPENAI)
+  add_subdirectory(src)
+endif()
 
 # Where the shipped skill prototypes live, for tools and tests.
 set(BIMANUAL_SKILLS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/skills")

@@ -12,6 +12,11 @@ install(TARGETS bimanual EXPORT bimanualTargets)
 install(EXPORT bimanualTargets NAMESPACE bimanual:: DESTINATION "${BIMANUAL_CMAKE_DIR}")
 export(EXPORT bimanualTargets NAMESPACE bimanual:: FILE "${PROJECT_BINARY_DIR}/bimanualTargets.cmake")
 
+if(TARGET bimanual_openai)
+  set(BIMANUAL_HAS_OPENAI TRUE)
+else()
+  set(BIMANUAL_HAS_OPENAI FALSE)
+endif()
 configure_package_config_file(
   "${PROJECT_SOURCE_DIR}/cmake/bimanualConfig.cmake.in"
   "${PROJECT_BINARY_DIR}/bimanualConfig.cmake"

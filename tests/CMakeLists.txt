@@ -25,6 +25,9 @@ endfunction()
 # Every folder of tests/*.cpp is a suite.
 file(GLOB _suite_dirs LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(_dir IN LISTS _suite_dirs)
+  if(_dir STREQUAL "model" AND NOT TARGET bimanual::openai)
+    continue()  # the model client suite needs the libcurl client
+  endif()
   if(IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}" AND NOT _dir MATCHES "^(support|cmake_.*|data)$")
     file(GLOB_RECURSE _sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.cpp")
     if(_sources)
@@ -32,6 +35,10 @@ foreach(_dir IN LISTS _suite_dirs)
     endif()
   endif()
 endforeach()
+
+if(TARGET bimanual_tests_model)
+  target_link_libraries(bimanual_tests_model PRIVATE bimanual::openai)
+endif()
 
 # The tools suite runs the built command-line programs: build them first.
 get_property(_tool_targets GLOBAL PROPERTY BIMANUAL_TOOL_TARGETS)
@@ -57,6 +64,12 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
       BIMANUAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BIMANUAL_SKILLS_DIR="${BIMANUAL_SKILLS_DIR}")
     add_test(NAME rules_core_noexcept COMMAND bimanual_tests_rules_core_noexcept)
   endif()
+endif()
+
+# The JSON Schemas against the example files and fixtures (python3-jsonschema).
+find_program(BIMANUAL_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(BIMANUAL_PYTHON3)
+  add_test(NAME io_schemas COMMAND ${BIMANUAL_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/data/io/validate_schemas.py" "${PROJECT_SOURCE_DIR}")
 endif()
 
 include(cmake_consumers.cmake)

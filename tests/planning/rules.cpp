@@ -212,6 +212,18 @@ TEST_CASE("hand_busy: a hand that holds one object may not grasp another") {
             .empty());
 }
 
+TEST_CASE("hand_busy: a hand that holds something may not press, pull or rotate another object") {
+  const Scene s = rules_scene();
+  const HandState h = holding(s, ip::bottle_body);
+  CHECK(names(check_at(s, h, op::table, tuple(act(P::pull, ip::drawer_handle), idle()))) ==
+        std::vector<std::string>{"hand_busy/right"});
+  CHECK(names(check_at(s, h, op::table, tuple(act(P::press, ip::light_switch), idle()))) ==
+        std::vector<std::string>{"hand_busy/right"});
+  // The free hand may; and the holding hand may act on what it holds.
+  CHECK(check_at(s, h, op::table, tuple(idle(ip::bottle_body), act(P::pull, ip::drawer_handle))).empty());
+  CHECK(check_at(s, h, op::table, tuple(act(P::lift, ip::bottle_body), idle())).empty());
+}
+
 TEST_CASE("regrasp: grasping the object the hand already holds is regrasp, not hand_busy") {
   const Scene s = rules_scene();
   const auto vs = check_at(s, holding(s, ip::kettle_handle), op::table, tuple(act(P::grasp, ip::kettle_handle), idle()));
@@ -236,9 +248,8 @@ TEST_CASE("held_by_other_hand: a handover in one tuple is fine") {
   const Scene s = rules_scene();
   const HandState h = holding(s, 0, ip::bottle_body);
   CHECK(check_at(s, h, op::table, tuple(act(P::grasp, ip::bottle_body), act(P::release))).empty());
-  // Taking it at the very point the other hand lets go of is still two hands on one point.
-  CHECK(names(check_at(s, h, op::table, tuple(act(P::grasp, ip::bottle_body), act(P::release, ip::bottle_body)))) ==
-        std::vector<std::string>{"conflict/both"});
+  // Taking it at the very point the other hand lets go of is a handover too (a one-point object).
+  CHECK(check_at(s, h, op::table, tuple(act(P::grasp, ip::bottle_body), act(P::release, ip::bottle_body))).empty());
   CHECK(check_at(s, h, op::table, tuple(act(P::grasp, ip::bottle_body), act(P::put, ip::table_top))).empty());
 }
 

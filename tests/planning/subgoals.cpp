@@ -370,7 +370,7 @@ TEST_CASE("a demand provider replaces the text analysis, an empty answer falls b
     if (t.object_point != 2) return std::nullopt;
     HandDemand d;
     d.hands = 1;
-    d.actions.push_back(ObjectAction{HandEffect::uses, "press", ObjectRef{"machine button"}, false, {}, {}, {}});
+    d.actions.push_back(ObjectAction{HandEffect::uses, "press", ObjectMention{"machine button"}, false, {}, {}, {}});
     return d;
   };
   const MergeResult supplied = merge_subgoals(triplets, adj, {}, from_skills);

@@ -202,6 +202,17 @@ void check_hand(const Scene& scene, const HandState& hands, std::span<const Samp
           return hand_text(h) + " releases " + std::string(object) + " but holds " + g->object;
         });
       break;
+    case Primitive::press:
+    case Primitive::push:
+    case Primitive::pull:
+    case Primitive::lift:
+    case Primitive::rotate:
+      // A hand that holds something acts only on what it holds.
+      if (g && g->object != object)
+        report(w, ViolationCode::hand_busy, [&] {
+          return hand_text(h) + " " + verb_text(a.action) + " " + point_text(*p) + " but holds " + g->object;
+        });
+      break;
     default: break;
   }
 }
@@ -220,7 +231,12 @@ void check_both(const Scene& scene, const HandState& hands, const BimanualTuple&
       // One object carried by both hands may be put, poured or released by both at one point.
       const bool joint = r.action == l.action && needs_held_object(r.action) && hands.right && hands.left &&
                          hands.right->object == hands.left->object;
-      if (!joint)
+      // A handover may pass an object at the point where it is held: one hand releases, the other grasps.
+      const bool handover = (r.action == Primitive::grasp && l.action == Primitive::release && hands.left &&
+                             hands.left->object == rp->descriptor.object) ||
+                            (l.action == Primitive::grasp && r.action == Primitive::release && hands.right &&
+                             hands.right->object == rp->descriptor.object);
+      if (!joint && !handover)
         report(Who::both, ViolationCode::conflict, [&] {
           return "both hands act on " + point_text(*rp) + " (right " + std::string(to_string(r.action)) + ", left " +
                  std::string(to_string(l.action)) + ")";

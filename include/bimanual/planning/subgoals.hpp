@@ -37,11 +37,11 @@ struct SubgoalTriplet {
 };
 
 /// An object a subgoal names, normalized: lower case, articles and determiners dropped.
-struct ObjectRef {
+struct ObjectMention {
   std::string name;     ///< e.g. "lunch box", "bottle of coke"; a placeholder ("it", "item") or empty when unnamed
   bool specific = true; ///< false for a new instance ("a bottle", "another cup"): never the same as another mention
   unsigned count = 1;   ///< how many ("two bottles" -> 2)
-  friend bool operator==(const ObjectRef&, const ObjectRef&) = default;
+  friend bool operator==(const ObjectMention&, const ObjectMention&) = default;
 };
 
 /// What one action of a subgoal does to the hands.
@@ -67,10 +67,10 @@ enum class HandEffect : std::uint8_t {
 struct ObjectAction {
   HandEffect effect = HandEffect::uses; ///< what it does to the hands
   std::string verb;                     ///< the verb's base form as matched ("put", "pick up", "open")
-  ObjectRef object;                     ///< the noun phrase after the verb
+  ObjectMention object;                     ///< the noun phrase after the verb
   bool opens = false;                   ///< it makes the object's inside reachable (open, unlock, lift the lid)
-  std::optional<ObjectRef> interior;    ///< the container it reaches into or out of; an empty name for a bare "inside"
-  std::optional<ObjectRef> tool;        ///< what it works with ("with the watering can", "using the kettle"), not a hand
+  std::optional<ObjectMention> interior;    ///< the container it reaches into or out of; an empty name for a bare "inside"
+  std::optional<ObjectMention> tool;        ///< what it works with ("with the watering can", "using the kettle"), not a hand
   std::optional<Hand> to_hand;          ///< for a transfer, the receiving hand when named
   friend bool operator==(const ObjectAction&, const ObjectAction&) = default;
 };
@@ -90,19 +90,19 @@ struct HandDemand {
   /// keeps holding the `holding` object is not counted here.
   unsigned hands = 1;
   std::vector<ObjectAction> actions; ///< the manipulations, in the order the text names them
-  std::optional<ObjectRef> holding;  ///< "while holding [A]": A stays in a hand throughout
+  std::optional<ObjectMention> holding;  ///< "while holding [A]": A stays in a hand throughout
   std::optional<Hand> hand;          ///< the acting hand when the text names one ("with the right hand")
 
   /// The net effect on the hands: `holds` when something taken stays held, else `frees` when
   /// something held before is let go, else `none`.
   [[nodiscard]] HoldChange change() const {
-    std::vector<const ObjectRef*> taken;
+    std::vector<const ObjectMention*> taken;
     bool freed_earlier = false;
     for (const ObjectAction& a : actions) {
       if (a.effect == HandEffect::takes) {
         taken.push_back(&a.object);
       } else if (a.effect == HandEffect::frees) {
-        auto it = std::find_if(taken.rbegin(), taken.rend(), [&](const ObjectRef* r) {
+        auto it = std::find_if(taken.rbegin(), taken.rend(), [&](const ObjectMention* r) {
           return a.object.name.empty() || detail::text::is_placeholder(a.object.name) ||
                  detail::text::names_match(r->name, a.object.name);
         });
@@ -117,7 +117,7 @@ struct HandDemand {
   }
 
   /// The object the subgoal is about: the first action's object with a name, else the held one; null if none.
-  [[nodiscard]] const ObjectRef* primary_object() const noexcept {
+  [[nodiscard]] const ObjectMention* primary_object() const noexcept {
     for (const ObjectAction& a : actions)
       if (!a.object.name.empty()) return &a.object;
     return holding ? &*holding : nullptr;
@@ -154,7 +154,7 @@ struct demand_clause {
   HandDemand d;
   std::vector<char> skip(n, 0);
   if (const auto h = tx::find_holding(t)) {
-    d.holding = ObjectRef{h->object.name, h->object.specific, h->object.count};
+    d.holding = ObjectMention{h->object.name, h->object.specific, h->object.count};
     for (std::size_t k = h->first_token; k < h->end_token; ++k) skip[k] = 1;
   }
   auto word = [&](std::size_t i) -> std::string_view { return i < n && !skip[i] ? t.word(i) : std::string_view{}; };
@@ -257,7 +257,7 @@ struct demand_clause {
       }
       ObjectAction a;
       a.verb = verb;
-      a.object = ObjectRef{np.name, np.specific, np.count};
+      a.object = ObjectMention{np.name, np.specific, np.count};
       switch (kind) {
         case tx::verb_kind::take: a.effect = HandEffect::takes; break;
         case tx::verb_kind::free: a.effect = HandEffect::frees; break;
@@ -288,7 +288,7 @@ struct demand_clause {
           break;
         }
         if (a.effect == HandEffect::transfers && (a.object.name.empty() || a.object.name == "hands"))
-          a.object = ObjectRef{"it", true, 1};
+          a.object = ObjectMention{"it", true, 1};
       }
       // the container reached into or out of
       for (std::size_t k = np.end; k < c.end; ++k) {
@@ -303,7 +303,7 @@ struct demand_clause {
         const std::string h = tx::head_noun(where.name);
         if (h == "hand" || h == "arm") continue;  // "in the right hand"
         if (w == "from" && where.name.empty()) continue;
-        a.interior = ObjectRef{where.name, where.specific, where.count};
+        a.interior = ObjectMention{where.name, where.specific, where.count};
         break;
       }
       // the tool it works with
@@ -312,12 +312,12 @@ struct demand_clause {
         const tx::noun_phrase with = tx::read_noun_phrase(t, k + 1, c.end);
         const std::string h = tx::head_noun(with.name);
         if (with.name.empty() || h == "hand" || h == "arm") continue;
-        a.tool = ObjectRef{with.name, with.specific, with.count};
+        a.tool = ObjectMention{with.name, with.specific, with.count};
         break;
       }
       // "take out the milk": the verb's own "out" reaches into an unnamed container
       if (!a.interior && kind == tx::verb_kind::take && verb.size() > 4 && verb.substr(verb.size() - 4) == " out")
-        a.interior = ObjectRef{"", true, 1};
+        a.interior = ObjectMention{"", true, 1};
       if (c.concurrent) any_concurrent = true;
       d.actions.push_back(std::move(a));
       break;
@@ -334,10 +334,10 @@ struct demand_clause {
   } else if (one_marker) {
     d.hands = 1;
   } else {
-    struct in_hand { const ObjectRef* ref; unsigned hands; };
+    struct in_hand { const ObjectMention* ref; unsigned hands; };
     std::vector<in_hand> held;
     unsigned now = 0, peak = 0;
-    auto find = [&](const ObjectRef& r) {
+    auto find = [&](const ObjectMention& r) {
       return std::find_if(held.rbegin(), held.rend(), [&](const in_hand& h) {
         return r.name.empty() || tx::is_placeholder(r.name) || tx::names_match(h.ref->name, r.name);
       });
@@ -676,7 +676,7 @@ inline hand_track track_hands(std::vector<HandDemand> demands, const std::vector
       }
       const bool placeholder_ok = a.effect != HandEffect::uses || !a.object.name.empty();
       std::optional<std::size_t> k = find_held(ledger, a.object.name, placeholder_ok);
-      ObjectRef* named = &a.object;
+      ObjectMention* named = &a.object;
       // an action that does not act on a held object may still work with one: its tool or its source
       if (!k && a.effect == HandEffect::uses && a.tool && (k = find_held(ledger, a.tool->name, true))) named = &*a.tool;
       if (!k && a.effect == HandEffect::uses && a.interior && !a.interior->name.empty() &&
@@ -712,8 +712,8 @@ enum class pair_relation : std::uint8_t { independent, depends, exclusive, order
 
 /// The relation of `later` to `earlier` by the objects they name (docs/merge_rule.md, "Object relations").
 [[nodiscard]] inline pair_relation relate(const HandDemand& earlier, const HandDemand& later) {
-  auto same = [](const ObjectRef& a, const ObjectRef& b) { return text::names_match(a.name, b.name); };
-  auto same_specific = [&](const ObjectRef& a, const ObjectRef& b) { return a.specific && b.specific && same(a, b); };
+  auto same = [](const ObjectMention& a, const ObjectMention& b) { return text::names_match(a.name, b.name); };
+  auto same_specific = [&](const ObjectMention& a, const ObjectMention& b) { return a.specific && b.specific && same(a, b); };
   auto is_take = [](const ObjectAction& a) { return a.effect == HandEffect::takes; };
   auto is_free = [](const ObjectAction& a) { return a.effect == HandEffect::frees; };
   // exclusive: the same object wanted in ways that exclude each other

@@ -1,0 +1,4 @@
+// Second translation unit of the umbrella ODR test.
+#include <bimanual/bimanual.hpp>
+
+int umbrella_odr_b() { return static_cast<int>(bimanual::all_primitives.size()); }
