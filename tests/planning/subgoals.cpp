@@ -3,13 +3,7 @@
 
 #include <doctest/doctest.h>
 
-/// REQUIRE for tests that also build without exceptions (doctest's REQUIRE needs them): checks `cond`
-/// and leaves the test case when it fails.
-#define SUBGOALS_REQUIRE(cond) \
-  do {                         \
-    CHECK(cond);               \
-    if (!(cond)) return;       \
-  } while (false)
+#include "support/require.hpp"
 
 #include <optional>
 #include <utility>
@@ -58,7 +52,7 @@ TEST_CASE("grasp the cup and press the machine button at adjacent points merge i
   const std::vector<SubgoalTriplet> triplets{{1, "grasp the cup", "grab an item with one hand"},
                                              {2, "press the machine button", "press a button"}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 1);
   const MergedSubgoal& m = r.subgoals[0];
   CHECK(m.anchor == 1);  // adjacent to both, listed first
   CHECK(m.object_points == std::vector<point_id>{1, 2});
@@ -67,14 +61,14 @@ TEST_CASE("grasp the cup and press the machine button at adjacent points merge i
   CHECK(m.goal == "grasp the cup and press the machine button");
   CHECK(m.skill == "grab an item with one hand and press a button");
   CHECK(m.held_before.empty());
-  SUBGOALS_REQUIRE(m.held_after.size() == 1);
+  BIMANUAL_TEST_REQUIRE(m.held_after.size() == 1);
   CHECK(m.held_after[0].object == "cup");
   CHECK(m.held_after[0].grasp_step == std::optional<std::size_t>{0});
-  SUBGOALS_REQUIRE(r.decisions.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.decisions.size() == 1);
   CHECK(r.decisions[0].reason == MergeReason::merged_parallel);
   CHECK(r.unresolved_continuity.empty());
   const std::vector<Subgoal> plan = to_subgoals(r);
-  SUBGOALS_REQUIRE(plan.size() == 1);
+  BIMANUAL_TEST_REQUIRE(plan.size() == 1);
   CHECK(plan[0].object_point == 1);
   CHECK(plan[0].goal == m.goal);
   CHECK(plan[0].tuples.empty());
@@ -86,7 +80,7 @@ TEST_CASE("the merged subgoal is anchored at the point whose stance reaches ever
   // from the machine's stance the cup is within reach, but not the other way round
   auto machine_reaches_cup = [](point_id anchor, point_id other) { return anchor == 2 && other == 1; };
   const MergeResult r = merge_subgoals(triplets, adj, {}, TextDemands{}, machine_reaches_cup);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 1);
   CHECK(r.subgoals[0].anchor == 2);
   CHECK(to_subgoal(r.subgoals[0]).object_point == 2);
 
@@ -103,13 +97,13 @@ TEST_CASE("grab the lunch box, then open the microwave and put it inside: contin
       {4, "open the microwave door while holding the lunch box", "open a hinged door while holding an item"},
       {4, "put the lunch box inside", "place an item inside"}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 2);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 2);
 
   const MergedSubgoal& grab = r.subgoals[0];
   CHECK(grab.anchor == 3);
   CHECK(grab.goal == "grab the lunch box");
   CHECK(grab.sources == std::vector<std::size_t>{0});
-  SUBGOALS_REQUIRE(grab.held_after.size() == 1);
+  BIMANUAL_TEST_REQUIRE(grab.held_after.size() == 1);
   CHECK(grab.held_after[0].object == "lunch box");
 
   const MergedSubgoal& heat = r.subgoals[1];
@@ -117,7 +111,7 @@ TEST_CASE("grab the lunch box, then open the microwave and put it inside: contin
   CHECK(heat.goal == "open the microwave door and put the lunch box inside");
   CHECK(heat.sources == std::vector<std::size_t>{1, 2});
   CHECK(heat.joins == std::vector<JoinKind>{JoinKind::first, JoinKind::continuity});
-  SUBGOALS_REQUIRE(heat.continuity.size() == 2);
+  BIMANUAL_TEST_REQUIRE(heat.continuity.size() == 2);
   const Continuity& holding = heat.continuity[0];
   CHECK(holding.kind == ContinuityKind::while_holding);
   CHECK(holding.step == 1);
@@ -129,11 +123,11 @@ TEST_CASE("grab the lunch box, then open the microwave and put it inside: contin
   CHECK(put.kind == ContinuityKind::uses_held);
   CHECK(put.step == 2);
   CHECK(put.grasp_step == std::optional<std::size_t>{0});
-  SUBGOALS_REQUIRE(heat.held_before.size() == 1);
+  BIMANUAL_TEST_REQUIRE(heat.held_before.size() == 1);
   CHECK(heat.held_before[0].object == "lunch box");
   CHECK(heat.held_after.empty());
 
-  SUBGOALS_REQUIRE(r.decisions.size() == 2);
+  BIMANUAL_TEST_REQUIRE(r.decisions.size() == 2);
   CHECK(r.decisions[0].reason == MergeReason::not_adjacent);
   CHECK(r.decisions[1].reason == MergeReason::merged_continuity);
   CHECK(r.unresolved_continuity.empty());
@@ -145,12 +139,12 @@ TEST_CASE("a while-holding step merges back into the grasp step when their point
                                              {4, "open the microwave door while holding the lunch box", ""},
                                              {4, "put the lunch box inside", ""}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 1);
   const MergedSubgoal& m = r.subgoals[0];
   CHECK(m.anchor == 3);
   CHECK(m.goal == "grab the lunch box and open the microwave door and put the lunch box inside");
   CHECK(m.joins == std::vector<JoinKind>{JoinKind::first, JoinKind::continuity, JoinKind::continuity});
-  SUBGOALS_REQUIRE(m.continuity.size() == 2);
+  BIMANUAL_TEST_REQUIRE(m.continuity.size() == 2);
   CHECK(m.continuity[0].grasp_subgoal == std::optional<std::size_t>{0});
   CHECK(m.held_after.empty());
 }
@@ -162,7 +156,7 @@ TEST_CASE("a while-holding step merges back even when the step before it is else
                                              {2, "press the machine button", ""},
                                              {3, "open the lid while holding the cup", ""}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 1);
   CHECK(r.subgoals[0].anchor == 1);
   CHECK(r.decisions[1].reason == MergeReason::merged_continuity);
 }
@@ -173,7 +167,7 @@ TEST_CASE("later steps at one point that all continue holding A merge together")
                                              {4, "open the microwave door while holding the lunch box", ""},
                                              {4, "press the start button while holding the lunch box", ""}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 2);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 2);
   CHECK(r.subgoals[1].goal == "open the microwave door and press the start button");
   CHECK(r.subgoals[1].joins == std::vector<JoinKind>{JoinKind::first, JoinKind::continuity});
   CHECK(r.subgoals[1].continuity.size() == 2);
@@ -194,7 +188,7 @@ TEST_CASE("must not merge: object points that are not adjacent") {
   const EdgeList adj{{{1, 2}}};
   const std::vector<SubgoalTriplet> triplets{{1, "grasp the cup", ""}, {7, "press the machine button", ""}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 2);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 2);
   CHECK(r.subgoals[0].anchor == 1);
   CHECK(r.subgoals[1].anchor == 7);
   CHECK(r.decisions[0].reason == MergeReason::not_adjacent);
@@ -207,16 +201,16 @@ TEST_CASE("must not merge: both need the one free hand left while the right hand
                                          {5, "grab the cup", ""},
                                          {6, "grab the bottle", ""}};
   const MergeResult r = merge_subgoals(held, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 3);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 3);
   CHECK(r.decisions[1].reason == MergeReason::hands_exceeded);
-  SUBGOALS_REQUIRE(r.subgoals[1].held_before.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals[1].held_before.size() == 1);
   CHECK(r.subgoals[1].held_before[0].object == "box");
   CHECK(r.subgoals[1].held_before[0].hand == std::optional<Hand>{Hand::right});
 
   // with both hands free the same two grasps merge
   const std::vector<SubgoalTriplet> free{{5, "grab the cup", ""}, {6, "grab the bottle", ""}};
   const MergeResult f = merge_subgoals(free, adj);
-  SUBGOALS_REQUIRE(f.subgoals.size() == 1);
+  BIMANUAL_TEST_REQUIRE(f.subgoals.size() == 1);
   CHECK(f.decisions[0].reason == MergeReason::merged_parallel);
 }
 
@@ -264,7 +258,7 @@ TEST_CASE("two new instances of one kind are not the same object: grab a bottle 
   const EdgeList adj{{{1, 2}}};
   const std::vector<SubgoalTriplet> triplets{{1, "grab a bottle of coke", ""}, {2, "grab another bottle of coke", ""}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 1);
   CHECK(r.subgoals[0].joins[1] == JoinKind::parallel);
   CHECK(r.subgoals[0].held_after.size() == 2);
 }
@@ -275,7 +269,7 @@ TEST_CASE("putting into a container after opening it is sequential and shares th
                                              {4, "open the microwave door", ""},
                                              {5, "put the lunch box inside the microwave", ""}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 2);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 2);
   CHECK(r.decisions[1].reason == MergeReason::merged_sequential);
   CHECK(r.subgoals[1].joins == std::vector<JoinKind>{JoinKind::first, JoinKind::sequential});
   CHECK(r.subgoals[1].goal == "open the microwave door and put the lunch box inside the microwave");
@@ -295,7 +289,7 @@ TEST_CASE("a while holding with no earlier grasp is reported unresolved") {
   const EdgeList adj{{{1, 2}}};
   const std::vector<SubgoalTriplet> triplets{{1, "open the door while holding the cup", ""}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.unresolved_continuity.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.unresolved_continuity.size() == 1);
   CHECK(r.unresolved_continuity[0] == UnresolvedContinuity{0, "cup"});
   CHECK(r.subgoals[0].continuity.empty());
 }
@@ -306,7 +300,7 @@ TEST_CASE("a while holding after the object was put down is reported unresolved"
                                              {2, "put the cup on the tray", ""},
                                              {3, "press the button while holding the cup", ""}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.unresolved_continuity.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.unresolved_continuity.size() == 1);
   CHECK(r.unresolved_continuity[0].step == 2);
   CHECK(r.unresolved_continuity[0].object == "cup");
 }
@@ -318,14 +312,14 @@ TEST_CASE("a while holding binds to the most recent grasp of that object, a plac
                                              {3, "open the door while holding the box", ""},
                                              {4, "press the button", "press a button while holding an item"}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 4);
-  SUBGOALS_REQUIRE(r.subgoals[2].continuity.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 4);
+  BIMANUAL_TEST_REQUIRE(r.subgoals[2].continuity.size() == 1);
   CHECK(r.subgoals[2].continuity[0].object == "lunch box");
   CHECK(r.subgoals[2].continuity[0].grasp_step == std::optional<std::size_t>{0});
-  SUBGOALS_REQUIRE(r.subgoals[3].continuity.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals[3].continuity.size() == 1);
   CHECK(r.subgoals[3].continuity[0].object == "cup");
   CHECK(r.subgoals[3].continuity[0].grasp_step == std::optional<std::size_t>{1});
-  SUBGOALS_REQUIRE(r.demands[2].holding.has_value());
+  BIMANUAL_TEST_REQUIRE(r.demands[2].holding.has_value());
   CHECK(r.demands[2].holding->name == "lunch box");  // resolved to the grasp's name
 }
 
@@ -339,7 +333,7 @@ TEST_CASE("the ablation switch disables merging and continuity") {
   MergeOptions options;
   options.merging = false;
   const MergeResult r = merge_subgoals(triplets, adj, options);
-  SUBGOALS_REQUIRE(r.subgoals.size() == triplets.size());
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == triplets.size());
   for (std::size_t i = 0; i < triplets.size(); ++i) {
     CAPTURE(i);
     CHECK(r.subgoals[i].sources == std::vector<std::size_t>{i});
@@ -348,7 +342,7 @@ TEST_CASE("the ablation switch disables merging and continuity") {
     CHECK(r.subgoals[i].continuity.empty());
   }
   CHECK(r.unresolved_continuity.empty());
-  SUBGOALS_REQUIRE(r.decisions.size() == triplets.size() - 1);
+  BIMANUAL_TEST_REQUIRE(r.decisions.size() == triplets.size() - 1);
   for (const MergeDecision& d : r.decisions) CHECK(d.reason == MergeReason::merging_disabled);
 
   // the same triplets with merging on: fewer subgoals, continuity bound, the kettle reported
@@ -374,7 +368,7 @@ TEST_CASE("a demand provider replaces the text analysis, an empty answer falls b
     return d;
   };
   const MergeResult supplied = merge_subgoals(triplets, adj, {}, from_skills);
-  SUBGOALS_REQUIRE(supplied.subgoals.size() == 1);
+  BIMANUAL_TEST_REQUIRE(supplied.subgoals.size() == 1);
   CHECK(supplied.decisions[0].reason == MergeReason::merged_parallel);
   CHECK(supplied.demands[1].hands == 1);
   CHECK(supplied.demands[0] == analyze_hand_demand(triplets[0]));
@@ -392,8 +386,8 @@ TEST_CASE("objects held from the start occupy hands and can be continued") {
   const std::vector<SubgoalTriplet> pour{{1, "open the lid of the teapot while holding the kettle", ""},
                                          {1, "pour the water into the teapot", ""}};
   const MergeResult r = merge_subgoals(pour, adj, options);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 1);
-  SUBGOALS_REQUIRE(!r.subgoals[0].continuity.empty());
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 1);
+  BIMANUAL_TEST_REQUIRE(!r.subgoals[0].continuity.empty());
   const Continuity& c = r.subgoals[0].continuity[0];
   CHECK(c.object == "kettle");
   CHECK_FALSE(c.grasp_step.has_value());
@@ -405,9 +399,9 @@ TEST_CASE("acting with a held tool continues its grasp") {
   const std::vector<SubgoalTriplet> triplets{{1, "pick up the watering can", ""},
                                              {2, "water the flower with the watering can", ""}};
   const MergeResult r = merge_subgoals(triplets, adj);
-  SUBGOALS_REQUIRE(r.subgoals.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals.size() == 1);
   CHECK(r.subgoals[0].joins[1] == JoinKind::continuity);
-  SUBGOALS_REQUIRE(r.subgoals[0].continuity.size() == 1);
+  BIMANUAL_TEST_REQUIRE(r.subgoals[0].continuity.size() == 1);
   CHECK(r.subgoals[0].continuity[0].kind == ContinuityKind::uses_held);
   CHECK(r.subgoals[0].continuity[0].object == "watering can");
 }

@@ -3,13 +3,7 @@
 
 #include <doctest/doctest.h>
 
-/// REQUIRE for tests that also build without exceptions (doctest's REQUIRE needs them): checks `cond`
-/// and leaves the test case when it fails.
-#define SUBGOALS_REQUIRE(cond) \
-  do {                         \
-    CHECK(cond);               \
-    if (!(cond)) return;       \
-  } while (false)
+#include "support/require.hpp"
 
 #include <string>
 #include <string_view>
@@ -62,7 +56,7 @@ TEST_CASE("grasping verbs leave a hand holding the object") {
     CAPTURE(text);
     const HandDemand d = analyze_hand_demand(text);
     CHECK(d.change() == HoldChange::holds);
-    SUBGOALS_REQUIRE(d.primary_object() != nullptr);
+    BIMANUAL_TEST_REQUIRE(d.primary_object() != nullptr);
     CHECK(d.primary_object()->name == "cup");
     CHECK(d.actions.front().effect == HandEffect::takes);
   }
@@ -92,7 +86,7 @@ TEST_CASE("acting verbs neither take nor free") {
 
 TEST_CASE("grasping then placing in one subgoal leaves nothing held") {
   const HandDemand d = analyze_hand_demand("grab the cup and put it on the tray");
-  SUBGOALS_REQUIRE(d.actions.size() == 2);
+  BIMANUAL_TEST_REQUIRE(d.actions.size() == 2);
   CHECK(d.actions[0].effect == HandEffect::takes);
   CHECK(d.actions[1].effect == HandEffect::frees);
   CHECK(d.actions[1].object.name == "it");
@@ -132,9 +126,9 @@ TEST_CASE("while holding phrases name the held object in every common form") {
                            example{"while keeping the cup in hand, close the door", "cup", "door"}}) {
     CAPTURE(e.text);
     const HandDemand d = analyze_hand_demand(e.text);
-    SUBGOALS_REQUIRE(d.holding.has_value());
+    BIMANUAL_TEST_REQUIRE(d.holding.has_value());
     CHECK(d.holding->name == e.held);
-    SUBGOALS_REQUIRE(d.actions.size() == 1);
+    BIMANUAL_TEST_REQUIRE(d.actions.size() == 1);
     CHECK(d.actions[0].object.name == e.action_object);
     CHECK(d.hands == 1);  // the held object's hand is not the action's
   }
@@ -148,7 +142,7 @@ TEST_CASE("holding as a verb is a grasp, not a continuity phrase") {
 
 TEST_CASE("an abstract skill's held item is a placeholder") {
   const HandDemand d = analyze_hand_demand("open a hinged door while holding an item");
-  SUBGOALS_REQUIRE(d.holding.has_value());
+  BIMANUAL_TEST_REQUIRE(d.holding.has_value());
   CHECK(d.holding->name == "item");
   CHECK(is_placeholder_name(d.holding->name));
   CHECK_FALSE(is_placeholder_name("lunch box"));
@@ -168,7 +162,7 @@ TEST_CASE("a named hand is recorded, a receiving hand is not the acting one") {
   CHECK_FALSE(analyze_hand_demand("grab the box").hand.has_value());
   const HandDemand pass = analyze_hand_demand("pass the cup to the left hand");
   CHECK_FALSE(pass.hand.has_value());
-  SUBGOALS_REQUIRE(pass.actions.size() == 1);
+  BIMANUAL_TEST_REQUIRE(pass.actions.size() == 1);
   CHECK(pass.actions[0].effect == HandEffect::transfers);
   CHECK(pass.actions[0].to_hand == Hand::left);
   CHECK(pass.change() == HoldChange::none);
@@ -186,13 +180,13 @@ TEST_CASE("opening verbs and lids make an inside reachable") {
 
 TEST_CASE("containers reached into or out of are recorded, a bare inside with an empty name") {
   const ObjectAction bare = first_action("put the lunch box inside");
-  SUBGOALS_REQUIRE(bare.interior.has_value());
+  BIMANUAL_TEST_REQUIRE(bare.interior.has_value());
   CHECK(bare.interior->name.empty());
   const ObjectAction named = first_action("put the lunch box inside the microwave");
-  SUBGOALS_REQUIRE(named.interior.has_value());
+  BIMANUAL_TEST_REQUIRE(named.interior.has_value());
   CHECK(named.interior->name == "microwave");
   const ObjectAction out = first_action("take the lunch box out of the microwave");
-  SUBGOALS_REQUIRE(out.interior.has_value());
+  BIMANUAL_TEST_REQUIRE(out.interior.has_value());
   CHECK(out.interior->name == "microwave");
   CHECK_FALSE(first_action("put the cup in the right hand").interior.has_value());
   CHECK_FALSE(first_action("put the cup on the tray").interior.has_value());
@@ -200,7 +194,7 @@ TEST_CASE("containers reached into or out of are recorded, a bare inside with an
 
 TEST_CASE("a tool the action works with is recorded, a hand is not a tool") {
   const ObjectAction water = first_action("water the flower with the watering can");
-  SUBGOALS_REQUIRE(water.tool.has_value());
+  BIMANUAL_TEST_REQUIRE(water.tool.has_value());
   CHECK(water.tool->name == "watering can");
   CHECK_FALSE(first_action("press the button with the right hand").tool.has_value());
 }
@@ -210,11 +204,11 @@ TEST_CASE("goal and skill combine: the goal's actions, the larger hand count, th
   CHECK(two.hands == 2);
   CHECK(two.actions.front().object.name == "bottles");
   const HandDemand held = analyze_hand_demand("open the microwave door", "open a hinged door while holding an item");
-  SUBGOALS_REQUIRE(held.holding.has_value());
+  BIMANUAL_TEST_REQUIRE(held.holding.has_value());
   CHECK(held.holding->name == "item");
   CHECK(held.actions.front().object.name == "microwave door");
   const HandDemand skill_only = analyze_hand_demand("", "press a button");
-  SUBGOALS_REQUIRE(skill_only.actions.size() == 1);
+  BIMANUAL_TEST_REQUIRE(skill_only.actions.size() == 1);
   CHECK(skill_only.actions[0].object.name == "button");
 }
 

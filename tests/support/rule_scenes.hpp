@@ -6,6 +6,8 @@
 #include <bimanual/core.hpp>
 #include <bimanual/planning/rules.hpp>
 
+#include "support/require.hpp"
+
 #include <algorithm>
 #include <initializer_list>
 #include <optional>
@@ -13,13 +15,6 @@
 #include <utility>
 #include <vector>
 
-/// REQUIRE for tests that also build without exceptions (doctest's REQUIRE needs them): checks `cond`
-/// and leaves the test case when it fails.
-#define BIMANUAL_TEST_REQUIRE(cond) \
-  do {                              \
-    CHECK(cond);                    \
-    if (!(cond)) return;            \
-  } while (false)
 
 namespace bimanual::test {
 

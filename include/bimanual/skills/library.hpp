@@ -3,6 +3,7 @@
 /// Skill files ("format": "bimanual-skill/1"): parse one, load one, load a folder into a
 /// SkillLibrary, and write one back. docs/skills.md lists every field.
 
+#include <bimanual/core/points.hpp>
 #include <bimanual/error.hpp>
 #include <bimanual/io/detail/reader.hpp>
 #include <bimanual/skills/skill.hpp>
@@ -42,7 +43,7 @@ class SkillLibrary {
   /// The skill named `name` (case-insensitive), or null.
   [[nodiscard]] const SkillPrototype* find(std::string_view name) const noexcept {
     for (const auto& s : skills_)
-      if (iequals_ascii(s.name, name)) return &s;
+      if (iequals(s.name, name)) return &s;
     return nullptr;
   }
   /// True when a skill is named `name` (case-insensitive).
@@ -62,16 +63,6 @@ class SkillLibrary {
   [[nodiscard]] auto end() const noexcept { return skills_.end(); }
 
  private:
-  static bool iequals_ascii(std::string_view a, std::string_view b) noexcept {
-    if (a.size() != b.size()) return false;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      char x = a[i], y = b[i];
-      if (x >= 'A' && x <= 'Z') x = static_cast<char>(x - 'A' + 'a');
-      if (y >= 'A' && y <= 'Z') y = static_cast<char>(y - 'A' + 'a');
-      if (x != y) return false;
-    }
-    return true;
-  }
   std::vector<SkillPrototype> skills_;
 };
 
