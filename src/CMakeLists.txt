@@ -32,3 +32,6 @@ if(BIMANUAL_INSTALL)
     LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
     RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 endif()
+
+# The HTTP detector adapter for grounding, also over libcurl.
+add_subdirectory(grounding)

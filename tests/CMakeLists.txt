@@ -39,6 +39,10 @@ endforeach()
 if(TARGET bimanual_tests_model)
   target_link_libraries(bimanual_tests_model PRIVATE bimanual::openai)
 endif()
+if(TARGET bimanual_tests_grounding AND TARGET bimanual::grounding_http)
+  target_link_libraries(bimanual_tests_grounding PRIVATE bimanual::grounding_http bimanual::openai)
+  target_compile_definitions(bimanual_tests_grounding PRIVATE BIMANUAL_HAS_GROUNDING_HTTP=1)
+endif()
 
 # The tools suite runs the built command-line programs: build them first.
 get_property(_tool_targets GLOBAL PROPERTY BIMANUAL_TOOL_TARGETS)

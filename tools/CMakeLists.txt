@@ -2,6 +2,9 @@
 file(GLOB _tools CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 foreach(_tool IN LISTS _tools)
   get_filename_component(_name "${_tool}" NAME_WE)
+  if(_name STREQUAL "bimanual-ground" AND NOT TARGET bimanual::grounding_http)
+    continue()  # grounding talks to a detector and a model over HTTP: needs the libcurl targets
+  endif()
   add_executable(${_name} "${_tool}")
   target_link_libraries(${_name} PRIVATE bimanual::bimanual)
   target_compile_definitions(${_name} PRIVATE BIMANUAL_SKILLS_DIR="${BIMANUAL_SKILLS_DIR}")
@@ -10,3 +13,7 @@ foreach(_tool IN LISTS _tools)
     install(TARGETS ${_name} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
   endif()
 endforeach()
+
+if(TARGET bimanual-ground)
+  target_link_libraries(bimanual-ground PRIVATE bimanual::grounding_http bimanual::openai)
+endif()
