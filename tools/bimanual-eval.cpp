@@ -115,7 +115,7 @@ struct PlannerEntry {
 };
 
 constexpr PlannerEntry planners[] = {
-    {"exact", "the exact offline planner: uniform-cost search, fewest tuples, proven optimal within a node budget",
+    {"exact", "the exact offline planner: A* search, fewest tuples, proven optimal within a node budget",
      run_exact},
 };
 

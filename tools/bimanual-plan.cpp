@@ -52,6 +52,7 @@ constexpr std::string_view usage_text =
     "  --planner NAME       the planner (default: exact); --list-planners shows them\n"
     "  --node-budget N      the exact planner expands at most N nodes (default 200000)\n"
     "  --no-pruning         search every afforded action, not only those that can matter for the goal\n"
+    "  --no-heuristic       search by uniform cost, without the admissible bound (for comparison)\n"
     "  --skills DIR         the skill library that names the subgoals' skills (default: the shipped skills/)\n"
     "  --match-threshold X  the lowest similarity at which a text matches a task (default 0.5)\n"
     "  --list-planners      list the planners and exit\n"
@@ -69,6 +70,7 @@ struct Arguments {
   std::string planner = "exact";
   std::size_t node_budget = bimanual::SearchOptions{}.node_budget;
   bool prune = true;
+  bool heuristic = true;
   std::optional<std::string> skills;
   double threshold = bimanual::TaskMatchOptions{}.threshold;
   bool help = false;
@@ -100,6 +102,7 @@ LoadedScene load(const std::string& path) {
 struct PlannerSettings {
   std::size_t node_budget = 0;
   bool prune = true;
+  bool heuristic = true;
   const bimanual::SkillChooser* skills = nullptr; // null: deterministic skill texts
 };
 
@@ -121,6 +124,7 @@ PlannerOutcome run_exact(const LoadedScene& s, const bimanual::WorldTask& task, 
   bimanual::SearchOptions options;
   options.node_budget = settings.node_budget;
   options.prune_irrelevant = settings.prune;
+  options.use_heuristic = settings.heuristic;
   bimanual::SearchResult r = bimanual::search_plan(sim, task, nav, options);
   if (settings.skills) bimanual::choose_skills(r, *settings.skills);
   PlannerOutcome out;
@@ -144,7 +148,7 @@ struct PlannerEntry {
 };
 
 constexpr PlannerEntry planners[] = {
-    {"exact", "the exact offline planner: uniform-cost search, fewest tuples, proven optimal within a node budget",
+    {"exact", "the exact offline planner: A* search, fewest tuples, proven optimal within a node budget",
      run_exact},
 };
 
@@ -206,6 +210,8 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
       args.json = true;
     } else if (name == "--no-pruning") {
       args.prune = false;
+    } else if (name == "--no-heuristic") {
+      args.heuristic = false;
     } else if (name == "--scene") {
       if (!value(args.scene)) return std::nullopt;
     } else if (name == "--task") {
@@ -333,6 +339,7 @@ int main(int argc, char** argv) {
   PlannerSettings settings;
   settings.node_budget = args->node_budget;
   settings.prune = args->prune;
+  settings.heuristic = args->heuristic;
   settings.skills = chooser ? &*chooser : nullptr;
   const PlannerEntry& planner = *find_planner(args->planner);
   PlannerOutcome outcome;

@@ -482,15 +482,27 @@ TEST_CASE("a node budget too small to prove optimality says so and never claims 
   CHECK(plan(example("store"), "heat a lunch box", exact).proven_optimal());
 }
 
-TEST_CASE("past the budget the best plan found is dropped when keep_unproven is off") {
-  const SearchResult full = plan(example("cafe"), "serve a cup of tea");
-  REQUIRE(full.proven_optimal());
+TEST_CASE("past the budget the best plan found is returned as unproven, or dropped when keep_unproven is off") {
+  // Uniform cost (no heuristic) finds a plan long before it can prove it the cheapest.
   SearchOptions o;
-  o.node_budget = full.nodes_expanded - 1;
+  o.use_heuristic = false;
+  const SearchResult full = plan(example("store"), "buy two bottles of coke", o);
+  REQUIRE(full.proven_optimal());
+  o.node_budget = full.nodes_expanded / 2;
+  const SearchResult kept = plan(example("store"), "buy two bottles of coke", o);
+  CHECK(kept.status == SearchStatus::unproven);
+  CHECK(!kept.proven_optimal());
+  REQUIRE(kept.plan);
+  CHECK(kept.operations() >= full.operations());
+  CHECK(contains(kept.message, "best plan found: " + std::to_string(kept.operations()) + " tuples, not proven optimal"));
+  loaded l = load(example("store"));
+  SymbolicSimulator sim(l.scene, l.truth);
+  CHECK(sim.run(*kept.plan).ok());
   o.keep_unproven = false;
-  const SearchResult r = plan(example("cafe"), "serve a cup of tea", o);
-  CHECK(r.status == SearchStatus::unproven);
-  CHECK(!r.plan);
+  const SearchResult dropped = plan(example("store"), "buy two bottles of coke", o);
+  CHECK(dropped.status == SearchStatus::unproven);
+  CHECK(!dropped.plan);
+  CHECK(contains(dropped.message, "was found but is not returned"));
 }
 
 TEST_CASE("pruning and the heuristic never change the optimal Op. or walk") {

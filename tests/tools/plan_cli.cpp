@@ -191,6 +191,20 @@ TEST_CASE("bimanual-plan with too small a node budget says so and exits 4") {
   CHECK(!contains(r.out, "| proven optimal"));
 }
 
+TEST_CASE("bimanual-plan prints the best plan found past the budget, marked NOT proven optimal, and exits 4") {
+  // Uniform cost finds this plan long before it can prove it the cheapest.
+  const Run r = run(scene_arg("store") + " --task 'buy two bottles of coke' --no-heuristic --node-budget 300");
+  CHECK(r.status == 4);
+  CHECK(contains(r.out, "| NOT proven optimal"));
+  CHECK(contains(r.out, "Op. 3"));
+  CHECK(contains(r.err, "budget exhausted after 300 nodes; no plan proven optimal (best plan found: 3 tuples"));
+  const Run j = run(scene_arg("store") + " --task 'buy two bottles of coke' --no-heuristic --node-budget 300 --json");
+  CHECK(j.status == 4);
+  const nlohmann::json doc = nlohmann::json::parse(j.out);
+  CHECK(doc.at("planner").at("status") == "unproven");
+  CHECK(doc.at("planner").at("proven_optimal") == false);
+}
+
 TEST_CASE("bimanual-plan rejects bad input with the loader's message and exits 2") {
   scratch tmp;
   const fs::path bad = tmp.dir / "bad.json";

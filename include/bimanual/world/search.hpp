@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// The exact offline planner: the plan with the fewest tuples (the paper's Op.) for a task of a scene with
-/// world truth, found by uniform-cost search over world states through the simulator's own step function, so
-/// every plan it returns passes the simulator. Walking between object points costs no tuple; the walked
+/// world truth, found by A* (uniform cost guided by an admissible bound) over world states through the
+/// simulator's own step function, so every plan it returns passes the simulator. Walking between object points costs no tuple; the walked
 /// length breaks ties, then the number of hand actions. Optimality is proven within a node budget; past it the
 /// result says so and never calls a plan optimal. docs/planner.md describes the search and its proof.
 
@@ -121,18 +121,18 @@ inline void concerned(const WorldTruth& w, const WorldState& before, const Biman
 
 /// One subgoal under construction.
 struct subgoal_build {
-  Subgoal subgoal;
+  Subgoal subgoal;                    ///< the subgoal as it will be in the plan
   std::vector<std::string> phrases;   ///< goal phrases with effects
   std::vector<std::string> plain;     ///< the actions in skill words (the skill description)
   std::vector<std::string> verbs;     ///< distinct verbs in order
   bool acted[2] = {false, false};     ///< which hands act in it
   std::vector<object_index> objects;  ///< the objects its actions concern
   HandPreconditions hands;            ///< free / holding at its start
-  object_index held_at_start[2] = {no_object, no_object};
+  object_index held_at_start[2] = {no_object, no_object}; ///< what each hand (right, left) holds at its start
 };
 
 /// Turns the chain of nodes from the root to `goal` into a plan with reasons, goals and sketches.
-inline void assemble(SymbolicSimulator& sim, const WorldTask& task, const engine& e, std::uint32_t goal,
+inline void assemble(const SymbolicSimulator& sim, const WorldTask& task, const engine& e, std::uint32_t goal,
                      const std::vector<std::vector<double>>& walk_m, SearchResult& out) {
   namespace tx = search_text;
   const Scene& scene = sim.scene();
@@ -333,6 +333,7 @@ template <class Nav>
     if (e.incumbent() != ds::no_node && options.keep_unproven) {
       ds::assemble(sim, task, e, e.incumbent(), walk_m, out);
       best = "best plan found: " + std::to_string(out.operations()) + " tuples, not proven optimal";
+      if (out.operations() == out.lower_bound) best += " (no plan has fewer tuples, but a shorter walk is not ruled out)";
     } else if (e.incumbent() != ds::no_node) {
       best = "a plan of " + std::to_string(e.nodes()[e.incumbent()].g.tuples) + " tuples was found but is not returned";
     } else {

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// The exact planner's engine: uniform-cost search over (world state, where the agent stands) with the
-/// lexicographic cost (tuples, walk, hand actions), duplicate detection on the state's hash, successors
-/// generated through the simulator's own step function, and an incumbent that ends the search as soon as
-/// no open node can beat it. docs/planner.md describes the search and proves it optimal.
+/// The exact planner's engine: A* over (world state, where the agent stands) with the lexicographic cost
+/// (tuples, walk, hand actions) and the relaxed bound on the tuples still needed, duplicate detection on the
+/// state's hash, successors generated through the simulator's own step function, and an incumbent that ends
+/// the search as soon as no open node can beat it. docs/planner.md describes the search and proves it optimal.
 
 #include <bimanual/core/geometry.hpp>
 #include <bimanual/core/hand.hpp>
@@ -265,7 +265,7 @@ enum class end_kind : std::uint8_t {
   budget,     ///< the node budget ran out
 };
 
-/// The uniform-cost search itself. `stances[i]` is the stance of object point i, `reachable[i]` whether the
+/// The search itself (A*; uniform cost without a bound). `stances[i]` is the stance of object point i, `reachable[i]` whether the
 /// agent can walk to it, `walk[a][b]` the walk from a to b in micrometres (a == stances.size() is the start).
 class engine {
  public:
