@@ -17,3 +17,9 @@ endforeach()
 if(TARGET bimanual-ground)
   target_link_libraries(bimanual-ground PRIVATE bimanual::grounding_http bimanual::openai)
 endif()
+
+# The model planner of bimanual-plan talks to an OpenAI-compatible server over libcurl.
+if(TARGET bimanual::openai)
+  target_link_libraries(bimanual-plan PRIVATE bimanual::openai)
+  target_compile_definitions(bimanual-plan PRIVATE BIMANUAL_HAS_OPENAI=1)
+endif()
