@@ -264,16 +264,25 @@ class basic_planner {
     /// The tuples request for subgoal `sg` at `stance`, built from the state after the plan so far.
     ChatRequest tuples_ask(const SubgoalPrompt& sp, const Pose& stance,
                            const std::vector<const SkillPrototype*>& prototypes) {
-      if (sim_) {
+      PlanWalk walk(scene_);  // the core update: status text ("held by right hand", "placed in ...", "pulled")
+      for (const Subgoal& s : plan_.subgoals) (void)walk.step(s);
+      if (sim_) {  // the world's positions, with the core's status text and the world's changed states
         const SimulationReport so_far = sim_->run(plan_, nullptr);
         const WorldState& state = so_far.final_state;
-        const std::vector<SampledPoint>& sample = sim_->sample(state, stance);
-        const Scene& now = sim_->scene_in(state);
+        Scene now = sim_->scene_in(state);
+        for (std::size_t k = 0; k < now.interaction_points.size() && k < walk.scene().interaction_points.size(); ++k)
+          for (const std::string& text : walk.scene().interaction_points[k].descriptor.status)
+            now.interaction_points[k].descriptor.status.push_back(text);
+        const WorldTruth& w = sim_->truth();
+        for (const ValueChange& c : state.changed_values())
+          for (auto i : w.object(c.object).points)
+            now.interaction_points[i].descriptor.status.push_back(w.key_name(c.key) + ": " +
+                                                                  (c.value == none_value ? std::string("none")
+                                                                                         : w.value_name(c.value)));
+        const std::vector<SampledPoint> sample = sample_points(now, state.hands(), stance);
         const StanceView view{&now, &state.hands(), &sample};
         return tuples_request(scene_, sp, view, prototypes, opt().prompt);
       }
-      PlanWalk walk(scene_);
-      for (const Subgoal& s : plan_.subgoals) (void)walk.step(s);
       const std::vector<SampledPoint> sample = sample_points(walk.scene(), walk.hands(), stance);
       const StanceView view{&walk.scene(), &walk.hands(), &sample};
       return tuples_request(scene_, sp, view, prototypes, opt().prompt);
