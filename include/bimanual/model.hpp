@@ -5,6 +5,7 @@
 /// (`openai_client` and `openai_embedder` need the `bimanual::openai` target at link time).
 
 #include <bimanual/model/cassette.hpp>
+#include <bimanual/model/any_client.hpp>
 #include <bimanual/model/concepts.hpp>
 #include <bimanual/model/data_url.hpp>
 #include <bimanual/model/error.hpp>

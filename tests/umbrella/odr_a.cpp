@@ -1,6 +1,7 @@
-// The umbrella header included in two translation units of one program: a definition in a header
+// The umbrella header (and the evaluation fixtures) included in two translation units of one program: a definition in a header
 // that is not inline fails to link here.
 #include <bimanual/bimanual.hpp>
+#include <bimanual/eval.hpp>
 
 #include <doctest/doctest.h>
 
