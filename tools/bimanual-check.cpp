@@ -9,6 +9,8 @@
 #include <bimanual/planning/check.hpp>
 #include <bimanual/world/simulator.hpp>
 
+#include "cli.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -58,34 +60,23 @@ struct Arguments {
 /// Parses the command line; returns nothing (after printing why) when it cannot be used.
 std::optional<Arguments> parse_arguments(int argc, char** argv) {
   Arguments args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&](std::string_view name, std::string& out) {
-      if (a == name) {
-        if (i + 1 >= argc) {
-          std::cerr << "bimanual-check: " << name << " needs a value\n";
-          return false;
-        }
-        out = argv[++i];
-        return true;
-      }
-      out = std::string(a.substr(name.size() + 1)); // --name=value
-      return true;
-    };
-    if (a == "-h" || a == "--help") {
+  bimanual_tool::ArgumentCursor arg(argc, argv, "bimanual-check");
+  while (arg.next()) {
+    const std::string_view name = arg.name();
+    if (name == "-h" || name == "--help") {
       args.help = true;
-    } else if (a == "--stop-at-first") {
+    } else if (name == "--stop-at-first") {
       args.stop_at_first = true;
-    } else if (a == "--scene" || a.starts_with("--scene=")) {
-      if (!value("--scene", args.scene)) return std::nullopt;
-    } else if (a == "--plan" || a.starts_with("--plan=")) {
-      if (!value("--plan", args.plan)) return std::nullopt;
-    } else if (a == "--task" || a.starts_with("--task=")) {
+    } else if (name == "--scene") {
+      if (!arg.value(args.scene)) return std::nullopt;
+    } else if (name == "--plan") {
+      if (!arg.value(args.plan)) return std::nullopt;
+    } else if (name == "--task") {
       std::string text;
-      if (!value("--task", text)) return std::nullopt;
+      if (!arg.value(text)) return std::nullopt;
       args.task = std::move(text);
     } else {
-      std::cerr << "bimanual-check: unknown argument '" << a << "'\n";
+      arg.unknown();
       return std::nullopt;
     }
   }

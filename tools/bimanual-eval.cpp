@@ -20,10 +20,11 @@
 #include <bimanual/world/search.hpp>
 #include <bimanual/world/simulator.hpp>
 
+#include "cli.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -84,26 +85,7 @@ struct Arguments {
   bool planner_given = false;
 };
 
-/// A scene file's scene, world truth and navigation grid.
-struct LoadedScene {
-  std::string path;
-  bimanual::Scene scene;
-  std::optional<bimanual::WorldTruth> world;
-  std::optional<bimanual::NavigationGrid> grid;
-};
-
-/// Loads a scene document once: scene, world truth (optional) and navigation grid (optional). Throws.
-LoadedScene load(const std::string& path) {
-  namespace io = bimanual::io;
-  const nlohmann::json j = io::detail::parse_json(io::detail::read_text_file(path), path);
-  const io::detail::node root(j, "$", path);
-  LoadedScene s;
-  s.path = path;
-  s.scene = io::scene_from_json(root);
-  s.world = io::optional_world_from_json(root, s.scene);
-  s.grid = io::navigation_from_json(root);
-  return s;
-}
+using bimanual_tool::LoadedScene;
 
 /// One configuration of the planner under evaluation (the model planner's ablations are several).
 struct Config {
@@ -198,36 +180,15 @@ const PlannerEntry* find_planner(std::string_view name) {
   return nullptr;
 }
 
-bool parse_count(std::string_view text, std::size_t& out) {
-  std::size_t v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) return false;
-  out = v;
-  return true;
-}
+using bimanual_tool::parse_count;
 
+/// Parses the command line; returns nothing (after printing why) when it cannot be used.
 std::optional<Arguments> parse_arguments(int argc, char** argv) {
   Arguments args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    std::optional<std::string> inline_value;
-    std::string_view name = a;
-    if (a.starts_with("--") && a.find('=') != std::string_view::npos) {
-      name = a.substr(0, a.find('='));
-      inline_value = std::string(a.substr(a.find('=') + 1));
-    }
-    const auto value = [&](std::string& out) {
-      if (inline_value) {
-        out = *inline_value;
-        return true;
-      }
-      if (i + 1 >= argc) {
-        std::cerr << "bimanual-eval: " << name << " needs a value\n";
-        return false;
-      }
-      out = argv[++i];
-      return true;
-    };
+  bimanual_tool::ArgumentCursor arg(argc, argv, "bimanual-eval");
+  while (arg.next()) {
+    const std::string_view name = arg.name();
+    const auto value = [&](std::string& out) { return arg.value(out); };
     std::string v;
     if (name == "-h" || name == "--help") {
       args.help = true;
@@ -276,7 +237,7 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
       if (!value(v)) return std::nullopt;
       args.skills = v;
     } else {
-      std::cerr << "bimanual-eval: unknown argument '" << a << "'\n";
+      arg.unknown();
       return std::nullopt;
     }
   }
@@ -377,7 +338,7 @@ int main(int argc, char** argv) {
   std::vector<LoadedScene> scenes;
   for (const fs::path& f : files) {
     try {
-      LoadedScene s = load(f.string());
+      LoadedScene s = bimanual_tool::load_scene_file(f.string());
       if (!s.world) {
         std::cerr << "bimanual-eval: note: skipping " << f.string() << " (no world truth)\n";
         continue;

@@ -19,6 +19,8 @@
 #include <bimanual/skills/library.hpp>
 #include <bimanual/world/search.hpp>
 #include <bimanual/world/simulator.hpp>
+
+#include "cli.hpp"
 #if BIMANUAL_HAS_OPENAI
 #include <bimanual/model/any_client.hpp>
 #include <bimanual/model/cassette.hpp>
@@ -27,14 +29,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include <charconv>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <vector>
 
 namespace {
@@ -119,26 +119,7 @@ struct Arguments {
   bool planner_given = false;
 };
 
-/// A scene file's scene, world truth and navigation grid.
-struct LoadedScene {
-  std::string path;
-  bimanual::Scene scene;
-  std::optional<bimanual::WorldTruth> world;
-  std::optional<bimanual::NavigationGrid> grid;
-};
-
-/// Loads a scene document once: scene, world truth (optional) and navigation grid (optional). Throws.
-LoadedScene load(const std::string& path) {
-  namespace io = bimanual::io;
-  const nlohmann::json j = io::detail::parse_json(io::detail::read_text_file(path), path);
-  const io::detail::node root(j, "$", path);
-  LoadedScene s;
-  s.path = path;
-  s.scene = io::scene_from_json(root);
-  s.world = io::optional_world_from_json(root, s.scene);
-  s.grid = io::navigation_from_json(root);
-  return s;
-}
+using bimanual_tool::LoadedScene;
 
 /// What every planner is given besides the scene and the task.
 struct PlannerSettings {
@@ -276,49 +257,16 @@ const PlannerEntry* find_planner(std::string_view name) {
   return nullptr;
 }
 
-bool parse_count(std::string_view text, std::size_t& out) {
-  std::size_t v = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) return false;
-  out = v;
-  return true;
-}
-
-bool parse_unit(std::string_view text, double& out) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(std::string(text), &used);
-    if (used != text.size() || !(v >= 0.0 && v <= 1.0)) return false;
-    out = v;
-    return true;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
+using bimanual_tool::parse_count;
+using bimanual_tool::parse_unit;
 
 /// Parses the command line; returns nothing (after printing why) when it cannot be used.
 std::optional<Arguments> parse_arguments(int argc, char** argv) {
   Arguments args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    std::optional<std::string> inline_value;
-    std::string_view name = a;
-    if (a.starts_with("--") && a.find('=') != std::string_view::npos) {
-      name = a.substr(0, a.find('='));
-      inline_value = std::string(a.substr(a.find('=') + 1));
-    }
-    const auto value = [&](std::string& out) {
-      if (inline_value) {
-        out = *inline_value;
-        return true;
-      }
-      if (i + 1 >= argc) {
-        std::cerr << "bimanual-plan: " << name << " needs a value\n";
-        return false;
-      }
-      out = argv[++i];
-      return true;
-    };
+  bimanual_tool::ArgumentCursor arg(argc, argv, "bimanual-plan");
+  while (arg.next()) {
+    const std::string_view name = arg.name();
+    const auto value = [&](std::string& out) { return arg.value(out); };
     std::string v;
     if (name == "-h" || name == "--help") {
       args.help = true;
@@ -383,7 +331,7 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
         return std::nullopt;
       }
     } else {
-      std::cerr << "bimanual-plan: unknown argument '" << a << "'\n";
+      arg.unknown();
       return std::nullopt;
     }
   }
@@ -452,7 +400,7 @@ int main(int argc, char** argv) {
 
   LoadedScene loaded;
   try {
-    loaded = load(args->scene);
+    loaded = bimanual_tool::load_scene_file(args->scene);
   } catch (const bimanual::error& e) {
     report_failure(*args, "unusable_input", e.what());
     return exit_unusable;
