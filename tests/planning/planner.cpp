@@ -1,9 +1,11 @@
 // The model-driven planner with a scripted model (a test fixture, in process) on the code-built rules
 // scene: the stages and their order, repair of each failure mode, the ablation switches, the bounds,
 // and the failures that return no plan. The same pipeline over real HTTP is in tests/model/pipeline.cpp.
+#include <bimanual/eval/oracle_model.hpp>
 #include <bimanual/planning/planner.hpp>
 #include <bimanual/skills/library.hpp>
 
+#include "support/example_scenes.hpp"
 #include "support/rule_scenes.hpp"
 #include "support/scripted_model.hpp"
 
@@ -388,4 +390,45 @@ TEST_CASE("the trace serializes every call with its stage, answer and totals") {
   CHECK(j["totals"]["calls"] == 4);
   CHECK(j["totals"]["repairs"] == 1);
   CHECK(j["totals"]["prompt_tokens"] == 40);
+}
+
+TEST_CASE("with world truth, a valid plan that misses the goal sends the goal plan back") {
+  // The oracle answers every stage from the exact plan, except that its first goal plan drops the last
+  // subgoal: the tuples are valid, the world says the goal does not hold, and the goal plan is repaired.
+  struct forgetful {
+    OracleModel oracle;
+    bool dropped = false;
+    ChatResponse chat(const ChatRequest& r) {
+      ChatResponse a = oracle.chat(r);
+      if (!dropped && r.schema && r.schema->name == goal_plan_schema_name) {
+        dropped = true;
+        nlohmann::json j = nlohmann::json::parse(a.text);
+        j["subgoals"].erase(j["subgoals"].size() - 1);
+        a.text = j.dump();
+      }
+      return a;
+    }
+  };
+  const example_scene s = load_example_scene("store");
+  forgetful model{OracleModel(s.scene, s.truth, "heat a lunch box", s.nav)};
+  basic_planner planner(model, example_skills(), HashingEmbedder{}, s.nav);
+  const PlannerResult r = planner.plan(s.scene, "heat a lunch box", &s.truth);
+  REQUIRE_MESSAGE(r.ok(), r.message);
+  CHECK(r.goal_judged);
+  CHECK(r.plan->operations() == model.oracle.plan().operations());
+  REQUIRE(r.trace.count(PlanStage::goal_plan) == 2);
+  const ModelCall* second = nullptr;
+  for (const ModelCall& c : r.trace.calls)
+    if (c.stage == PlanStage::goal_plan && c.repair == 1) second = &c;
+  REQUIRE(second);
+  CHECK(second->request.messages.back().text().find("does not reach the task's goal") != std::string::npos);
+
+  // Without repair the same run ends as goal_unmet, naming the goal.
+  forgetful again{OracleModel(s.scene, s.truth, "heat a lunch box", s.nav)};
+  PlannerOptions o;
+  o.repair = false;
+  basic_planner strict(again, example_skills(), HashingEmbedder{}, s.nav, o);
+  const PlannerResult f = strict.plan(s.scene, "heat a lunch box", &s.truth);
+  CHECK(f.failure == PlanFailure::goal_unmet);
+  CHECK(has(f.violations, ViolationCode::goal_unmet));
 }

@@ -135,13 +135,24 @@ class basic_planner {
     }
 
     PlannerResult go() {
-      if (!goal_plan()) return std::move(res_);
-      merge();
-      Pose pose = scene_.agent;
-      for (std::size_t i = 0; i < res_.merge.subgoals.size(); ++i)
-        if (!subgoal(i, pose)) return std::move(res_);
-      finish();
-      return std::move(res_);
+      // A valid plan that misses the world's goal sends the goal plan back (a bounded number of times).
+      for (unsigned round = 0;; ++round) {
+        if (!goal_plan(round)) return std::move(res_);
+        merge();
+        Pose pose = scene_.agent;
+        for (std::size_t i = 0; i < res_.merge.subgoals.size(); ++i)
+          if (!subgoal(i, pose)) return std::move(res_);
+        finish();
+        if (res_.failure != PlanFailure::goal_unmet || round >= repairs_allowed()) return std::move(res_);
+        goal_problem_ = "The subgoals gave valid tuples, but the plan does not reach the task's goal: " +
+                        res_.message + "\nPlan the subgoals again so that the goal holds at the end.";
+        plan_.subgoals.clear();
+        res_.failure = PlanFailure::none;
+        res_.message.clear();
+        res_.violations.clear();
+        res_.failed_subgoal.reset();
+        res_.path_length = 0.0;
+      }
     }
 
    private:
@@ -157,13 +168,13 @@ class basic_planner {
     /// Returns the value; on failure sets `failure_kind` to model_unavailable or leaves it none.
     template <class T, class Check>
     std::optional<T> ask(PlanStage stage, std::optional<std::size_t> subgoal, ChatRequest request, Check&& check,
-                         std::string& last_problem, bool& transport_failed) {
+                         std::string& last_problem, bool& transport_failed, unsigned first_repair = 0) {
       transport_failed = false;
       for (unsigned attempt = 0;; ++attempt) {
         ModelCall call;
         call.stage = stage;
         call.subgoal = subgoal;
-        call.repair = attempt;
+        call.repair = first_repair + attempt;
         call.request = request;
         ChatResponse answer;
         try {
@@ -189,18 +200,26 @@ class basic_planner {
       }
     }
 
-    bool goal_plan() {
-      graph_.emplace(scene_.object_points, opt().adjacency_threshold);
-      const adjacency_graph& graph = *graph_;
-      const std::string adjacency = opt().merging ? describe(graph, scene_.object_points)
-                                                  : std::string("(not given: plan one subgoal per object point)\n");
-      ChatRequest request =
-          goal_plan_request(scene_, task_, adjacency, initial_hand_state(scene_), opt().prompt);
+    /// The goal plan: a first ask (round 0), or the accepted one sent back because its plan missed the goal.
+    bool goal_plan(unsigned round) {
+      ChatRequest request;
+      if (round == 0) {
+        graph_.emplace(scene_.object_points, opt().adjacency_threshold);
+        const std::string adjacency = opt().merging ? describe(*graph_, scene_.object_points)
+                                                    : std::string("(not given: plan one subgoal per object point)\n");
+        request = goal_plan_request(scene_, task_, adjacency, initial_hand_state(scene_), opt().prompt);
+      } else {
+        request = repair_request(goal_request_, goal_answer_, goal_problem_);
+      }
       std::string problem;
       bool transport = false;
       auto triplets = ask<std::vector<SubgoalTriplet>>(
           PlanStage::goal_plan, std::nullopt, std::move(request),
-          [&](const ChatResponse& r) { return parse_goal_plan(r, scene_); }, problem, transport);
+          [&](const ChatResponse& r) { return parse_goal_plan(r, scene_); }, problem, transport, round);
+      if (triplets) {  // remembered for a later round
+        goal_request_ = res_.trace.calls.back().request;
+        goal_answer_ = res_.trace.calls.back().response->text;
+      }
       if (!triplets) {
         if (transport)
           fail(PlanFailure::model_unavailable, "the goal planner's call failed: " + problem);
@@ -389,6 +408,9 @@ class basic_planner {
     std::optional<SymbolicSimulator> sim_;
     const WorldTask* world_task_ = nullptr;
     std::optional<adjacency_graph> graph_;
+    ChatRequest goal_request_;  // the conversation that gave the accepted goal plan
+    std::string goal_answer_;   // its answer
+    std::string goal_problem_;  // why it is sent back (a plan that missed the goal)
     Plan plan_;
     PlannerResult res_;
   };
