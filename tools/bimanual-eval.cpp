@@ -99,6 +99,7 @@ struct PlannerSettings {
   double fault_rate = 0.0;
   std::size_t seed = 1;
   const bimanual::SkillLibrary* library = nullptr;
+  const bimanual::SkillChooser* skills = nullptr; // names the exact plan's skills (the model planner's runs)
 };
 
 /// What the model planner spent on one trial.
@@ -134,7 +135,8 @@ TrialPlan run_exact(const LoadedScene& s, const TaskContext& t, std::size_t /*tr
   const bimanual::SceneNavigator nav(s.grid);
   bimanual::SearchOptions options;
   options.node_budget = settings.node_budget;
-  const bimanual::SearchResult r = bimanual::search_plan(sim, *t.task, nav, options);
+  bimanual::SearchResult r = bimanual::search_plan(sim, *t.task, nav, options);
+  if (settings.skills) bimanual::choose_skills(r, *settings.skills);  // canonical names, for the oracle's answers
   return TrialPlan{r.plan, r.proven_optimal(), r.message, std::nullopt};
 }
 
@@ -366,6 +368,7 @@ int main(int argc, char** argv) {
   // The configurations: one for the exact planner; with and without repair (and the ablations) for the model.
   std::vector<Config> configs;
   std::optional<bimanual::SkillLibrary> library;
+  std::optional<bimanual::SkillChooser> chooser;
   if (args->fault_rate) {
     const std::string dir = args->skills.value_or(BIMANUAL_SKILLS_DIR);
     try {
@@ -375,6 +378,8 @@ int main(int argc, char** argv) {
       return exit_unusable;
     }
     settings.library = &*library;
+    chooser.emplace(*library);
+    settings.skills = &*chooser;
     bimanual::PlannerOptions full;
     full.max_repairs = static_cast<unsigned>(args->max_repairs);
     configs.push_back({"with repair", full});
