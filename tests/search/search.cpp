@@ -70,7 +70,7 @@ constexpr expected_task example_tasks[] = {
     {"cafe", "make a coffee", 3},
     {"yard", "carry the crate to the potting table", 2},
     {"yard", "clean up the yard", 4},
-    {"cafe", "serve a cup of tea", 3},
+    {"cafe", "serve a cup of tea", 4},
     {"kitchen", "open the jar", 2},
     {"kitchen", "put the spoon in the drawer", 3},
     {"workshop", "put the battery in the drill", 2},

@@ -88,7 +88,7 @@ constexpr expected_task example_tasks[] = {
     {"store", "buy two bottles of coke", 3},  {"store", "heat a lunch box", 5},
     {"cafe", "pour a tea", 3},                {"cafe", "make a coffee", 3},
     {"yard", "carry the crate to the potting table", 2}, {"yard", "clean up the yard", 4},
-    {"cafe", "serve a cup of tea", 3},        {"kitchen", "open the jar", 2},
+    {"cafe", "serve a cup of tea", 4},        {"kitchen", "open the jar", 2},
     {"kitchen", "put the spoon in the drawer", 3}, {"workshop", "put the battery in the drill", 2},
     {"workshop", "hang the hammer on the pegboard", 3},
 };

@@ -491,6 +491,8 @@ class SymbolicSimulator {
       case Primitive::pour: {
         if (c.held == no_object || c.held == self) break;
         reads.push_back({detail::world_access::kind::value, c.held, truth_.contains_key(), nullptr});
+        // Pouring aims at where the receiver is: the other hand may not move it in the same tuple.
+        reads.push_back({detail::world_access::kind::location, self, 0, nullptr});
         if (s.value(truth_, c.held, truth_.contains_key()) == none_value)
           unmet(truth_.object_name(c.held) + " is empty (" + truth_.object_name(c.held) + ".contains == none)");
         break;
