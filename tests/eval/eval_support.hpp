@@ -1,180 +1,130 @@
-// Shared by the eval tests: the example scenes loaded with the real loader, the 13 example tasks, and chat
-// requests built by hand as the planning pipeline's wire contract describes them.
+// Shared by the eval tests: the questions the model-driven planner asks about the example tasks, built with the
+// planner's own prompt builders (planning/prompts.hpp) from the state it sees: the goal plan with the adjacency
+// description, the skill choice over the candidates retrieved from the shipped library, and the tuples question
+// with the scene as the world has it after the plan so far, sampled at the subgoal's stance.
 #pragma once
 
 #include <bimanual/core.hpp>
-#include <bimanual/io/detail/reader.hpp>
-#include <bimanual/io/navigation.hpp>
-#include <bimanual/io/scene.hpp>
-#include <bimanual/io/world.hpp>
+#include <bimanual/graph/adjacency.hpp>
+#include <bimanual/graph/describe.hpp>
 #include <bimanual/model/concepts.hpp>
-#include <bimanual/navigation/scene_navigator.hpp>
-#include <bimanual/planning/update.hpp>
+#include <bimanual/planning/check.hpp>
+#include <bimanual/planning/planner.hpp>
+#include <bimanual/planning/prompts.hpp>
+#include <bimanual/skills/index.hpp>
+#include <bimanual/world/search.hpp>
 #include <bimanual/world/simulator.hpp>
 
-#include <nlohmann/json.hpp>
+#include "support/example_scenes.hpp"
 
 #include <cstddef>
-#include <optional>
 #include <string>
-#include <utility>
+#include <string_view>
 #include <vector>
 
 namespace eval_test {
 
 using namespace bimanual;
+using bimanual::test::example_scene;
+using bimanual::test::example_skills;
+using bimanual::test::example_task;
+using bimanual::test::example_tasks;
+using bimanual::test::load_example_scene;
 
-/// A scene file with its world truth and navigator.
-struct loaded {
-  Scene scene;
-  WorldTruth truth;
-  SceneNavigator nav;
-};
-
-inline std::string example_path(const std::string& stem) {
-  return std::string(BIMANUAL_SOURCE_DIR) + "/examples/scenes/" + stem + ".json";
+/// The shipped library's skill chooser (names a plan's subgoals' skills), built once.
+inline const SkillChooser& chooser() {
+  static const SkillChooser c(example_skills());
+  return c;
 }
 
-inline loaded load(const std::string& stem) {
-  const std::string path = example_path(stem);
-  const nlohmann::json j = io::detail::parse_json(io::detail::read_text_file(path), path);
-  const io::detail::node root(j, "$", path);
-  loaded l;
-  l.scene = io::scene_from_json(root);
-  l.truth = io::world_from_json(root, l.scene);
-  l.nav = SceneNavigator(io::navigation_from_json(root));
-  return l;
+/// The shipped library's retrieval index, as the planner builds it (the hashing embedder), built once.
+inline const SkillIndex& skill_index() {
+  static const SkillIndex index(example_skills(), HashingEmbedder{});
+  return index;
 }
 
-/// One example task.
-struct task_case {
-  const char* scene;
-  const char* task;
-};
-
-/// The 13 tasks of the five example scenes.
-inline const std::vector<task_case>& example_tasks() {
-  static const std::vector<task_case> tasks{
-      {"yard", "throw away a trash"},
-      {"yard", "water a flower"},
-      {"yard", "carry the crate to the potting table"},
-      {"yard", "clean up the yard"},
-      {"store", "buy two bottles of coke"},
-      {"store", "heat a lunch box"},
-      {"cafe", "pour a tea"},
-      {"cafe", "make a coffee"},
-      {"cafe", "serve a cup of tea"},
-      {"kitchen", "open the jar"},
-      {"kitchen", "put the spoon in the drawer"},
-      {"workshop", "put the battery in the drill"},
-      {"workshop", "hang the hammer on the pegboard"},
-  };
-  return tasks;
-}
-
-inline const std::string system_text = "You plan two-handed tasks. Answer with JSON only.";
-
-/// A first ask: [system, user] with the schema of `schema_name`.
-inline ChatRequest request(const std::string& schema_name, std::string user) {
-  ChatRequest r;
-  r.messages.push_back(Message::system(system_text));
-  r.messages.push_back(Message::user(std::move(user)));
-  r.schema = ResponseSchema{schema_name, nlohmann::json{{"type", "object"}}, true};
-  return r;
-}
-
-/// The request repaired: the previous answer and a repair message appended.
-inline ChatRequest repaired(ChatRequest r, const std::string& previous_answer, const std::string& why) {
-  r.messages.push_back(Message::assistant(previous_answer));
-  r.messages.push_back(Message::user("Repair: " + why + "\nAnswer again with the whole answer."));
-  return r;
-}
-
-/// The goal plan question of `task` on `scene`.
-inline ChatRequest goal_plan_request(const Scene& scene, const std::string& task) {
-  std::string u = "Stage: goal plan\nTask: " + task + "\nScene: " + scene.name + "\nObject points:\n";
-  for (const ObjectPoint& o : scene.object_points) u += "[" + std::to_string(o.id) + "] " + o.label + "\n";
-  u += "Answer with the ordered subgoals.\n";
-  return request("bimanual_goal_plan", std::move(u));
-}
-
-/// The skill choice question of one (merged) subgoal.
-inline ChatRequest skill_request(const Scene& scene, const std::string& task, const std::string& goal, point_id anchor,
-                                 const std::vector<std::string>& candidates) {
-  const ObjectPoint* op = scene.find_object_point(anchor);
-  std::string u = "Stage: skill choice\nTask: " + task + "\nSubgoal: " + goal + "\nAbstract skill: do it\n" +
-                  "Object point: [" + std::to_string(anchor) + "] " + (op ? op->label : std::string("?")) + "\nCandidates:\n";
-  for (std::size_t i = 0; i < candidates.size(); ++i)
-    u += std::to_string(i + 1) + ". " + candidates[i] + ": a canonical skill\n";
-  u += "Choose one candidate.\n";
-  return request("bimanual_skill_choice", std::move(u));
-}
-
-/// "right hand free, left hand holds cup".
-inline std::string hands_text(const HandState& hands) {
-  std::string out;
-  for (Hand h : {Hand::right, Hand::left}) {
-    if (!out.empty()) out += ", ";
-    out += std::string(to_string(h)) + " hand " + (hands.of(h) ? "holds " + hands.of(h)->object : std::string("free"));
-  }
+/// The prototypes of the `k` skills retrieved for `text`, best first, as the planner retrieves them.
+inline std::vector<const SkillPrototype*> retrieved(std::string_view text, std::size_t k) {
+  std::vector<const SkillPrototype*> out;
+  for (const SkillMatch& m : skill_index().top_k(text, k))
+    if (const SkillPrototype* p = example_skills().find(m.name)) out.push_back(p);
   return out;
 }
 
-/// The tuples question of `goal` at `anchor`, with the descriptors of `scene` (its status texts as the update left
-/// them) sampled at the anchor's stance.
-inline ChatRequest tuples_request(const Scene& scene, const HandState& hands, const std::string& task,
-                                  const std::string& goal, point_id anchor, const std::string& skill) {
-  const ObjectPoint* op = scene.find_object_point(anchor);
-  const Pose stance = op ? stance_at(*op, scene.agent, scene.body) : scene.agent;
-  const std::vector<SampledPoint> sample = sample_points(scene, hands, stance);
-  std::string u = "Stage: tuples\nTask: " + task + "\nSubgoal: " + goal + "\nSkill: " + skill + "\nObject point: [" +
-                  std::to_string(anchor) + "] " + (op ? op->label : std::string("?")) + "\nHands: " + hands_text(hands) +
-                  "\nInteraction points:\n" + d_concat(scene, sample) +
-                  "\nExamples:\n[<held item>] idle while the other hand works\nRules: keep each hand in its zone.\n";
-  return request("bimanual_tuples", std::move(u));
+/// The names of `prototypes`, in order.
+inline std::vector<std::string> names_of(const std::vector<const SkillPrototype*>& prototypes) {
+  std::vector<std::string> out;
+  for (const SkillPrototype* p : prototypes) out.push_back(p->name);
+  return out;
 }
 
-/// One tuples question per plan subgoal, each with the scene and hands as they are before it.
+/// The exact planner's plan of `task`, its skills named from the shipped library.
+inline Plan exact_plan(const example_scene& s, std::string_view task) {
+  SymbolicSimulator sim(s.scene, s.truth);
+  SearchResult r = search_plan(sim, *sim.truth().find_task(task), s.nav);
+  if (!r.plan) throw error("no exact plan for \"" + std::string(task) + "\": " + r.message);
+  choose_skills(r, chooser());
+  return *r.plan;
+}
+
+/// The planner's goal plan question of `task` (adjacency and prompt as `options` say).
+inline ChatRequest goal_plan_ask(const Scene& scene, std::string_view task, const PlannerOptions& options = {}) {
+  const adjacency_graph graph(scene.object_points, options.adjacency_threshold);
+  return goal_plan_request(scene, task, describe(graph, scene.object_points), initial_hand_state(scene),
+                           options.prompt);
+}
+
+/// The planner's skill choice question of one (merged) subgoal among `candidates`.
+inline ChatRequest skill_choice_ask(const Scene& scene, std::string_view task, std::string_view goal,
+                                    std::string_view abstract_skill, point_id anchor,
+                                    const std::vector<const SkillPrototype*>& candidates) {
+  const SubgoalPrompt sp{task, goal, abstract_skill, scene.find_object_point(anchor)};
+  return skill_choice_request(scene, sp, candidates);
+}
+
+/// The planner's tuples question of `goal` at object point `anchor` after the subgoals of `done`: the scene as
+/// the world has it then (positions and changed values), with the core update's status text, sampled at the
+/// anchor's stance with the hands as they are; the top two prototypes of `skill` as examples.
+inline ChatRequest tuples_ask(const example_scene& s, const Plan& done, std::string_view task, std::string_view goal,
+                              point_id anchor, std::string_view skill, const PromptOptions& options = {}) {
+  PlanWalk walk(s.scene);
+  for (const Subgoal& sg : done.subgoals) (void)walk.step(sg);
+  SymbolicSimulator sim(s.scene, s.truth);
+  const SimulationReport so_far = sim.run(done, nullptr);
+  const WorldState& state = so_far.final_state;
+  Scene now = sim.scene_in(state);
+  for (std::size_t k = 0; k < now.interaction_points.size() && k < walk.scene().interaction_points.size(); ++k)
+    for (const std::string& text : walk.scene().interaction_points[k].descriptor.status)
+      now.interaction_points[k].descriptor.status.push_back(text);
+  const WorldTruth& w = sim.truth();
+  for (const ValueChange& c : state.changed_values())
+    for (auto i : w.object(c.object).points)
+      now.interaction_points[i].descriptor.status.push_back(
+          w.key_name(c.key) + ": " + (c.value == none_value ? std::string("none") : w.value_name(c.value)));
+  const ObjectPoint* op = s.scene.find_object_point(anchor);
+  const Pose stance = op ? stance_at(*op, s.scene.agent, s.scene.body) : s.scene.agent;
+  const std::vector<SampledPoint> sample = sample_points(now, state.hands(), stance);
+  const StanceView view{&now, &state.hands(), &sample};
+  const std::vector<const SkillPrototype*> prototypes = retrieved(skill, 2);
+  return tuples_request(s.scene, SubgoalPrompt{task, goal, skill, op}, view, prototypes, options);
+}
+
+/// One tuples question per plan subgoal, each with the world as it is before it.
 struct subgoal_question {
   std::size_t subgoal = 0; ///< the plan subgoal asked about
   ChatRequest request;     ///< the question
 };
 
-inline std::vector<subgoal_question> tuples_requests(const Scene& base, const Plan& plan) {
+/// The tuples questions of every subgoal of `plan`, in order.
+inline std::vector<subgoal_question> tuples_requests(const example_scene& s, const Plan& plan) {
   std::vector<subgoal_question> out;
-  Scene scene = base;
-  HandState hands = initial_hand_state(scene);
+  Plan done;
+  done.scene = plan.scene;
+  done.task = plan.task;
   for (std::size_t i = 0; i < plan.subgoals.size(); ++i) {
     const Subgoal& sg = plan.subgoals[i];
-    out.push_back({i, tuples_request(scene, hands, plan.task, sg.goal, sg.object_point, sg.skill)});
-    const ObjectPoint* op = scene.find_object_point(sg.object_point);
-    const Pose stance = stance_at(*op, scene.agent, scene.body);
-    for (const BimanualTuple& t : sg.tuples) apply(scene, hands, t, stance);
-  }
-  return out;
-}
-
-/// The tuples of an answer in the contract's shape, or nothing when it is not one.
-inline std::optional<std::vector<BimanualTuple>> parse_tuples(const std::string& text) {
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("tuples") || !j["tuples"].is_array()) return std::nullopt;
-  std::vector<BimanualTuple> out;
-  for (const nlohmann::json& t : j["tuples"]) {
-    BimanualTuple bt;
-    for (Hand h : {Hand::right, Hand::left}) {
-      const char* k = h == Hand::right ? "right" : "left";
-      if (!t.is_object() || !t.contains(k) || !t[k].is_object()) return std::nullopt;
-      const nlohmann::json& a = t[k];
-      if (!a.contains("action") || !a["action"].is_string() || !a.contains("point") || !a.contains("reason"))
-        return std::nullopt;
-      const auto p = parse_primitive(a["action"].get<std::string>());
-      if (!p) return std::nullopt;
-      bt.of(h).action = *p;
-      if (a["point"].is_number_integer()) bt.of(h).point = a["point"].get<point_id>();
-      else if (!a["point"].is_null()) return std::nullopt;
-      bt.of(h).reason = a["reason"].get<std::string>();
-    }
-    out.push_back(std::move(bt));
+    out.push_back({i, tuples_ask(s, done, plan.task, sg.goal, sg.object_point, sg.skill)});
+    done.subgoals.push_back(sg);
   }
   return out;
 }

@@ -98,6 +98,8 @@ class OracleModel {
   static constexpr std::int64_t cache_min_tokens = 1024;
   /// The simulated cache serves whole blocks of this many tokens.
   static constexpr std::int64_t cache_block_tokens = 128;
+  /// The simulated cache remembers this many recent prompts (a plan makes far fewer calls).
+  static constexpr std::size_t cache_history = 64;
 
   /// The consecutive plan subgoals [first, last] a merged subgoal's goal text names: goals joined with " and ".
   struct Members {
@@ -123,7 +125,8 @@ class OracleModel {
 
  private:
   /// A simulated server prompt cache, shaped like OpenAI's: a prompt of at least `cache_min_tokens` has the
-  /// longest prefix it shares with an earlier prompt served from cache, in whole `cache_block_tokens` blocks.
+  /// longest prefix it shares with one of the last `cache_history` prompts served from cache, in whole
+  /// `cache_block_tokens` blocks.
   /// It measures how well the prompts put their stable part first; it is not a real server's count.
   [[nodiscard]] std::int64_t cached_tokens(const ChatRequest& request) {
     std::string text;
@@ -141,6 +144,7 @@ class OracleModel {
       shared = std::max(shared, k);
     }
     seen_.push_back(std::move(text));
+    if (seen_.size() > cache_history) seen_.erase(seen_.begin());  // bounded, like a server's cache
     const std::int64_t prompt = eval_detail::estimate_prompt_tokens(request);
     if (prompt < cache_min_tokens) return 0;
     const std::int64_t tokens = static_cast<std::int64_t>(shared / 4);
@@ -263,7 +267,7 @@ class OracleModel {
 
   Plan plan_;
   std::size_t calls_ = 0;
-  std::vector<std::string> seen_; // every prompt so far, for the simulated prompt cache
+  std::vector<std::string> seen_; // the last prompts, for the simulated prompt cache
   std::size_t next_[2] = {0, 0};          // per stage (skill choice, tuples): the first subgoal not answered yet
   std::map<std::string, Members> remembered_; // stage message -> the members answered, for repairs
 };

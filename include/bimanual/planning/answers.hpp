@@ -39,8 +39,10 @@ struct Parsed {
 
 namespace detail::answer {
 
-/// The JSON text inside an answer: surrounding blanks and a Markdown code fence (```json ... ```),
-/// as local models often write, are taken off.
+/// The JSON text inside an answer. Local models often wrap it: a Markdown code fence (```json ... ```,
+/// on one line or several), or a sentence before or after it. The fence's content, or else the span from
+/// the first '{' to the last '}', is taken; surrounding blanks are dropped. What is left is parsed and
+/// checked like any answer, so this leniency never lets a wrong answer through.
 [[nodiscard]] inline std::string_view json_text(std::string_view text) noexcept {
   const auto trim = [](std::string_view s) {
     while (!s.empty() && (s.front() == ' ' || s.front() == '\n' || s.front() == '\r' || s.front() == '\t'))
@@ -50,11 +52,19 @@ namespace detail::answer {
     return s;
   };
   text = trim(text);
-  if (text.substr(0, 3) == "```") {
-    const auto eol = text.find('\n');
-    const auto close = text.rfind("```");
-    if (eol != std::string_view::npos && close != std::string_view::npos && close > eol)
-      text = trim(text.substr(eol + 1, close - eol - 1));
+  if (const auto open = text.find("```"); open != std::string_view::npos) {
+    std::string_view inner = text.substr(open + 3);
+    if (const auto close = inner.find("```"); close != std::string_view::npos) inner = inner.substr(0, close);
+    std::size_t tag = 0;  // a language tag ("json") right after the opening fence
+    while (tag < inner.size() && ((inner[tag] >= 'a' && inner[tag] <= 'z') || (inner[tag] >= 'A' && inner[tag] <= 'Z')))
+      ++tag;
+    text = trim(inner.substr(tag));
+  }
+  if (!text.empty() && text.front() != '{' && text.front() != '[') {
+    const auto first = text.find('{');
+    const auto last = text.rfind('}');
+    if (first != std::string_view::npos && last != std::string_view::npos && last > first)
+      text = text.substr(first, last - first + 1);
   }
   return text;
 }

@@ -149,11 +149,12 @@ inline std::string point_lines(const Scene& scene, const std::vector<SampledPoin
   return out;
 }
 
-/// A template action as text: {"action": "grasp", "point": "<item>"}.
+/// A template action as JSON text: {"action": "grasp", "point": "<item>"} (strings escaped).
 inline std::string template_action_text(const TemplateAction& a) {
+  const auto quoted = [](const std::string& v) { return nlohmann::json(v).dump(); };
   std::string out = "{\"action\": \"" + std::string(to_string(a.action)) + "\", \"point\": ";
-  out += a.point ? "\"" + *a.point + "\"" : std::string("null");
-  if (!a.reason.empty()) out += ", \"reason\": \"" + a.reason + "\"";
+  out += a.point ? quoted(*a.point) : std::string("null");
+  if (!a.reason.empty()) out += ", \"reason\": " + quoted(a.reason);
   return out + "}";
 }
 
@@ -209,7 +210,7 @@ inline std::string_view coordination_guidance(Coordination c) {
                                                    std::string_view adjacency_text, const HandState& hands,
                                                    const PromptOptions& options = {}) {
   std::string instructions =
-      "Stage: goal planner.\n"
+      "Instructions: goal planner.\n"
       "Split the task into an ordered list of subgoals, one per object point the agent walks to. For each give "
       "the object point id, the subgoal in a few words (\"grab the lunch box\", \"open the microwave door and put "
       "the lunch box inside\") and an abstract, object-neutral skill (\"grab an item with one hand\"). Write "
@@ -238,12 +239,13 @@ struct SubgoalPrompt {
   return o ? "[" + std::to_string(o->id) + "] " + o->label : std::string("(unknown)");
 }
 
-/// BSP stage 2: choose one of the retrieved canonical skills for the subgoal.
+/// BSP stage 2: choose one of the retrieved canonical skills for the subgoal (`candidates` must not be
+/// empty: with none there is nothing to choose, and `parse_skill_choice` accepts no answer).
 [[nodiscard]] inline ChatRequest skill_choice_request(const Scene& scene, const SubgoalPrompt& sg,
                                                       std::span<const SkillPrototype* const> candidates,
                                                       const PromptOptions& options = {}) {
   std::string instructions =
-      "Stage: skill refiner.\n"
+      "Instructions: skill refiner.\n"
       "Choose the one canonical skill from the candidates that (1) is feasible at the object point, (2) means "
       "what the abstract skill means and (3) can run in this scene with the hands as they are. Answer with JSON "
       "only: {\"skill\": \"<a candidate's name, exactly>\"}.\n";
@@ -274,7 +276,7 @@ struct StanceView {
                                                 std::span<const SkillPrototype* const> prototypes,
                                                 const PromptOptions& options = {}) {
   std::string instructions =
-      "Stage: bimanual prompting.\n"
+      "Instructions: bimanual prompting.\n"
       "Write the tuples that achieve the subgoal from where the agent stands, using only the interaction points "
       "listed. Follow the examples' tuple structure and coordination: when the coordination is two-handed, fill "
       "both hands in the same tuple instead of adding one-handed steps; choose points whose descriptors match the "
