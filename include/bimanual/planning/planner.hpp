@@ -18,6 +18,7 @@
 #include <bimanual/planning/answers.hpp>
 #include <bimanual/planning/check.hpp>
 #include <bimanual/planning/prompts.hpp>
+#include <bimanual/planning/stance_reach.hpp>
 #include <bimanual/planning/subgoals.hpp>
 #include <bimanual/planning/trace.hpp>
 #include <bimanual/skills/embedder.hpp>
@@ -239,7 +240,8 @@ class basic_planner {
       const HandState h = initial_hand_state(scene_);
       for (Hand hand : {Hand::right, Hand::left})
         if (h.of(hand)) mo.initially_held.push_back(HeldObject{h.of(hand)->object, 1, hand, std::nullopt});
-      res_.merge = merge_subgoals(res_.triplets, *graph_, mo);
+      // Reach as the body samples it: adjacent object points may still be out of each other's reach.
+      res_.merge = merge_subgoals(res_.triplets, *graph_, mo, TextDemands{}, StanceReach(scene_));
     }
 
     /// The canonical skill for merged subgoal `i` (refiner with retrieval), or its abstract skill.
