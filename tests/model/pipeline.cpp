@@ -9,13 +9,10 @@
 #include <bimanual/planning/planner.hpp>
 
 #include "support/example_scenes.hpp"
+#include "support/loopback_model.hpp"
 #include "support/loopback_server.hpp"
 
 #include <doctest/doctest.h>
-
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <map>
@@ -30,28 +27,6 @@ using nlohmann::json;
 
 namespace {
 
-/// The ChatRequest a wire body carries (what the oracle reads: messages and the schema name).
-ChatRequest request_from_body(const json& body) {
-  ChatRequest r;
-  for (const json& m : body.at("messages")) {
-    Message msg;
-    msg.role = parse_role(m.at("role").get<std::string>()).value_or(Role::user);
-    const json& c = m.at("content");
-    if (c.is_string()) {
-      msg.content.push_back(ContentPart::of_text(c.get<std::string>()));
-    } else {
-      for (const json& part : c)
-        if (part.value("type", "") == "text") msg.content.push_back(ContentPart::of_text(part.at("text").get<std::string>()));
-    }
-    r.messages.push_back(std::move(msg));
-  }
-  if (body.contains("response_format") && body["response_format"].value("type", "") == "json_schema") {
-    const json& s = body["response_format"]["json_schema"];
-    r.schema = ResponseSchema{s.at("name").get<std::string>(), s.value("schema", json::object()), s.value("strict", true)};
-  }
-  return r;
-}
-
 /// A loopback OpenAI-compatible server answering from the oracle of one task; the first answer of a stage to
 /// which a given fault kind applies is corrupted with it, once.
 struct oracle_server {
@@ -65,7 +40,7 @@ struct oracle_server {
 
   oracle_server(const example_scene& s, const std::string& task) : oracle(s.scene, s.truth, task, s.nav), scene(&s.scene) {
     server.respond_with("/v1/chat/completions", [this](const RecordedRequest& req) {
-      const ChatRequest r = request_from_body(req.json());
+      const ChatRequest r = chat_request_from_wire(req.json());
       std::lock_guard<std::mutex> lock(mutex);
       ChatResponse a = oracle.chat(r);
       const std::string stage = r.schema ? r.schema->name : "";
@@ -251,18 +226,7 @@ TEST_CASE("transport trouble over HTTP: retried statuses plan, fatal ones end cl
     CHECK(r.trace.calls[0].rejection.find("token limit") != std::string::npos);
   }
   SUBCASE("connection refused ends the run as model_unavailable") {
-    // A port that was just free: bind, read the port, close.
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    REQUIRE(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
-    socklen_t len = sizeof addr;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-    const int port = ntohs(addr.sin_port);
-    ::close(fd);
-    const PlannerResult r = plan_over_http(
-        store(), "heat a lunch box", client_options("http://127.0.0.1:" + std::to_string(port) + "/v1"));
+    const PlannerResult r = plan_over_http(store(), "heat a lunch box", client_options(refused_url()));
     CHECK(r.failure == PlanFailure::model_unavailable);
     CHECK_FALSE(r.message.empty());
   }
