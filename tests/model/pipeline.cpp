@@ -202,7 +202,7 @@ TEST_CASE("transport trouble over HTTP: retried statuses plan, fatal ones end cl
     slow.delay = 3000ms;
     srv.server.script("/v1/chat/completions", slow);
     OpenAIClientOptions o = client_options(srv.server.base_url());
-    o.total_timeout = 300ms;
+    o.total_timeout = 1500ms; // far below the 3 s delay, far above a prompt answer even under sanitizers
     const PlannerResult r = plan_over_http(store(), "heat a lunch box", o);
     REQUIRE_MESSAGE(r.ok(), r.message);
   }
