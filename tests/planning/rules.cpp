@@ -381,3 +381,26 @@ TEST_CASE("the sink and the vector overload report the same violations with the 
   CHECK(!is_valid(s, h, sample, t));
   CHECK(is_valid(s, h, sample, tuple(idle(ip::cup_handle), act(P::grasp, ip::bottle_body))));
 }
+
+namespace {
+/// A sink that wants codes only; it records whether a whole violation (with its message) ever arrived.
+struct code_recorder {
+  std::vector<ViolationCode>* codes;
+  int* messages;
+  void code(std::size_t, Who, ViolationCode c) const { codes->push_back(c); }
+  void operator()(Violation&&) const { ++*messages; }
+};
+} // namespace
+
+TEST_CASE("a codes-only sink gets the same codes and no message is built for it") {
+  const Scene s = rules_scene();
+  const HandState h = holding(s, ip::cup_handle);
+  const BimanualTuple t = tuple(act(P::grasp, ip::bottle_body), act(P::grasp, 777));
+  const auto sample = sample_points(s, h, stance_of(s, op::table));
+  std::vector<ViolationCode> got;
+  int messages = 0;
+  static_assert(ViolationCodeSink<code_recorder>);
+  CHECK(check_tuple(s, h, sample, t, 0, code_recorder{&got, &messages}) == 2);
+  CHECK(messages == 0);
+  CHECK(got == codes(check_tuple(s, h, sample, t)));
+}

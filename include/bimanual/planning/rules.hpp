@@ -34,6 +34,13 @@ namespace bimanual {
 template <class S>
 concept ViolationSink = std::invocable<S&, Violation&&>;
 
+/// A sink that wants only what went wrong, not the sentence: it also has `code(tuple, hand, code)`, which
+/// the rules call instead of building the message (a search that discards rejected candidates).
+template <class S>
+concept ViolationCodeSink = ViolationSink<S> && requires(S& s, std::size_t tuple, Who w, ViolationCode c) {
+  s.code(tuple, w, c);
+};
+
 namespace detail {
 
 /// A sink that appends to a vector.
@@ -47,10 +54,14 @@ template <class Sink>
 class reporter {
  public:
   reporter(Sink& sink, std::size_t tuple) noexcept : sink_(&sink), tuple_(tuple) {}
-  /// Reports `code` about `w`; `message` is a callable building the text, called only now.
+  /// Reports `code` about `w`; `message` is a callable building the text, called only now (and never
+  /// for a `ViolationCodeSink`).
   template <class Message>
   void operator()(Who w, ViolationCode code, Message&& message) {
-    std::invoke(*sink_, Violation{tuple_, w, code, std::forward<Message>(message)()});
+    if constexpr (ViolationCodeSink<Sink>)
+      sink_->code(tuple_, w, code);
+    else
+      std::invoke(*sink_, Violation{tuple_, w, code, std::forward<Message>(message)()});
     ++count_;
   }
   /// How many violations were reported.

@@ -95,6 +95,16 @@ struct candidate {
 };
 
 /// The successor generator: every valid tuple at a stance, through the simulator's step function.
+/// The search's violation sink: the codes only (no message is built for a rejected candidate), kept
+/// when `out` is given.
+struct code_sink {
+  std::vector<std::pair<Who, ViolationCode>>* out; ///< where (hand, code) pairs go, or null to drop them
+  void code(std::size_t /*tuple*/, Who w, ViolationCode c) const {
+    if (out) out->push_back({w, c});
+  }
+  void operator()(Violation&& v) const { code(v.tuple, v.hand, v.code); }
+};
+
 class tuple_generator {
  public:
   tuple_generator(SymbolicSimulator& sim, const Relevance& relevance) : sim_(sim), rel_(relevance) {}
@@ -162,7 +172,7 @@ class tuple_generator {
         codes_.clear();
         WorldState after;
         ++steps;
-        const std::size_t n = sim_.step(s, t, stance, 0, [this](Violation&& v) { codes_.push_back({v.hand, v.code}); }, after);
+        const std::size_t n = sim_.step(s, t, stance, 0, code_sink{&codes_}, after);
         if (n == 0) {
           out.push_back({compact(t), std::move(after), 1});
           continue;
@@ -190,7 +200,7 @@ class tuple_generator {
         set(t.left, lc[j]);
         WorldState after;
         ++steps;
-        const std::size_t n = sim_.step(s, t, stance, 0, [](Violation&&) {}, after);
+        const std::size_t n = sim_.step(s, t, stance, 0, code_sink{nullptr}, after);
         if (n == 0) out.push_back({compact(t), std::move(after), 2});
       }
     }
