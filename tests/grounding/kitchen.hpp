@@ -2,13 +2,15 @@
 // A rendered kitchen for the VPG tests: a table with a microwave (door, handle, button) and a mug (body,
 // C-shaped handle), a cabinet with a knob, an overview camera and one close-up camera per object; the
 // detector fixture's answers; and a "perfect" vision model that answers from the ground truth: it names the
-// objects, and describes each mark by the part rendered under the mark's pixel.
+// objects, and describes each mark by the part rendered under the mark's pixel. `ground_kitchen` runs VPG
+// over the kitchen with them; `microwave_script` is how the reading fixture model plans on the scene it gives.
 
 #include <bimanual/grounding/camera.hpp>
 #include <bimanual/grounding/prompts.hpp>
 #include <bimanual/grounding/raycaster.hpp>
 #include <bimanual/grounding/vpg.hpp>
 
+#include "support/reading_model.hpp"
 #include "support/renderer.hpp"
 #include "support/scripted_model.hpp"
 
@@ -166,6 +168,36 @@ struct Kitchen {
 inline const Kitchen& kitchen() {
   static const Kitchen k;
   return k;
+}
+
+/// VPG over the kitchen: the detector fixture configured by `Kitchen::configure`, the perfect model answering
+/// after any answers already queued in `model`, and a depth raycaster with `depth`.
+[[nodiscard]] inline VpgResult ground_kitchen(scripted_model& model, truth_detector& detector,
+                                              const VpgOptions& options = {}, const DepthSettings& depth = {}) {
+  const Kitchen& k = kitchen();
+  k.configure(detector);
+  model.otherwise([&k](const ChatRequest& r) { return k.answer(r); });
+  view_set views = k.local_views();
+  depth_raycaster rc(depth);
+  return ground_scene(Kitchen::info(), k.overview_view(), views, model, detector, rc, options);
+}
+
+/// VPG over the kitchen with a fresh perfect model and detector fixture, default options and depth settings.
+[[nodiscard]] inline VpgResult ground_kitchen() {
+  scripted_model model;
+  truth_detector detector{kitchen().scene};
+  return ground_kitchen(model, detector);
+}
+
+/// "open the microwave and press its button" on the generated kitchen: pull the handle (left hand when the
+/// zone allows), then press the button (left preferred: the zone decides).
+[[nodiscard]] inline reading_script microwave_script() {
+  reading_script s;
+  s.subgoals.push_back({"microwave", "open the microwave door", "pull a handle to open a door",
+                        {{"microwave", "handle", Primitive::pull, Hand::left}}});
+  s.subgoals.push_back({"microwave", "press the microwave button", "press a button",
+                        {{"microwave", "button", Primitive::press, Hand::left}}});
+  return s;
 }
 
 } // namespace bimanual::test

@@ -18,21 +18,9 @@ using namespace bimanual::test;
 
 namespace {
 
-/// VPG over the kitchen with the perfect model (after any queued answers) and the default depth raycaster.
-VpgResult ground(scripted_model& model, truth_detector& detector, const VpgOptions& options = {},
-                 const DepthSettings& depth = {}) {
-  const Kitchen& k = kitchen();
-  k.configure(detector);
-  model.otherwise([&k](const ChatRequest& r) { return k.answer(r); });
-  view_set views = k.local_views();
-  depth_raycaster rc(depth);
-  return ground_scene(Kitchen::info(), k.overview_view(), views, model, detector, rc, options);
-}
-
+/// VPG over the kitchen with a fresh perfect model and detector fixture, run once.
 const VpgResult& default_result() {
-  static scripted_model model;
-  static truth_detector detector{kitchen().scene};
-  static const VpgResult r = ground(model, detector);
+  static const VpgResult r = ground_kitchen();
   return r;
 }
 
@@ -227,7 +215,7 @@ TEST_CASE("a detection below the score threshold is dropped and reported") {
   truth_detector detector{kitchen().scene};
   VpgOptions o;
   o.min_score = 0.25;
-  const VpgResult low = ground(model, detector, o);
+  const VpgResult low = ground_kitchen(model, detector, o);
   bool dup = false;
   for (const VpgDiagnostic* d : low.issues(VpgIssue::duplicate_detection)) dup = dup || d->label == "graspable";
   CHECK(dup);
@@ -250,7 +238,7 @@ TEST_CASE("a close-up detection duplicating a better one becomes one mark") {
 TEST_CASE("the Set-of-Marks image the model sees carries each mark's number at its pixel") {
   scripted_model model;
   truth_detector detector{kitchen().scene};
-  (void)ground(model, detector);
+  (void)ground_kitchen(model, detector);
   bool checked = false;
   for (const ChatRequest& req : model.requests()) {
     if (!req.schema || req.schema->name != "mark_descriptors") continue;
@@ -309,7 +297,7 @@ TEST_CASE("a ray that hits nothing drops the detection with the reason") {
   REQUIRE(sky.area() > 100);
   det.extra(k.overview, "cabinet", {"cabinet", 0.99, *sky.bounding_box(), sky});
   scripted_model model;
-  const VpgResult r = ground(model, det);
+  const VpgResult r = ground_kitchen(model, det);
   const auto missed = r.issues(VpgIssue::ray_missed);
   REQUIRE(missed.size() == 1);
   CHECK(missed[0]->label == "cabinet");
@@ -342,7 +330,7 @@ TEST_CASE("a mask that does not match the image is an error naming the view and 
   small.set(5, 5);
   det.extra(k.overview, "mug", {"mug", 0.9, {}, small});
   scripted_model model;
-  CHECK_THROWS_WITH_AS((void)ground(model, det), "view \"overview\": detection 3 (\"mug\"): the mask is 120x90 but the image is 240x180", error);
+  CHECK_THROWS_WITH_AS((void)ground_kitchen(model, det), "view \"overview\": detection 3 (\"mug\"): the mask is 120x90 but the image is 240x180", error);
 }
 
 TEST_CASE("tiny masks are rejected and reported") {
@@ -353,7 +341,7 @@ TEST_CASE("tiny masks are rejected and reported") {
   speck.set(4, 3);
   det.extra(k.overview, "mug", {"mug", 0.95, *speck.bounding_box(), speck});
   scripted_model model;
-  const VpgResult r = ground(model, det);
+  const VpgResult r = ground_kitchen(model, det);
   const auto rejected = r.issues(VpgIssue::mask_rejected);
   REQUIRE(rejected.size() == 1);
   CHECK(rejected[0]->message.find("too_small") != std::string::npos);
@@ -363,7 +351,7 @@ TEST_CASE("an invalid model answer is sent back with the reason and the next ans
   scripted_model model;
   model.then(R"({"objects": []})"); // rejected: no object
   truth_detector detector{kitchen().scene};
-  const VpgResult r = ground(model, detector);
+  const VpgResult r = ground_kitchen(model, detector);
   CHECK(r.scene.object_points.size() == 3);
   REQUIRE(model.requests().size() >= 2);
   const ChatRequest& retry = model.requests()[1];
@@ -446,7 +434,7 @@ TEST_CASE("same-label detections close together merge into one object point") {
   // The mug found twice: the whole mug, and its handle alone, reported as "mug" with a lower score.
   det.extra(k.overview, "mug", {"mug", 0.7, *k.overview.part_mask(2, 1).bounding_box(), k.overview.part_mask(2, 1)});
   scripted_model model;
-  const VpgResult r = ground(model, det);
+  const VpgResult r = ground_kitchen(model, det);
   CHECK(r.scene.object_points.size() == 3);
   const auto merged = r.issues(VpgIssue::merged_object_point);
   REQUIRE(merged.size() == 1);
@@ -456,7 +444,7 @@ TEST_CASE("same-label detections close together merge into one object point") {
   scripted_model model2;
   truth_detector det2(k.scene);
   det2.extra(k.overview, "mug", {"mug", 0.7, *k.overview.part_mask(2, 1).bounding_box(), k.overview.part_mask(2, 1)});
-  CHECK(ground(model2, det2, apart).scene.object_points.size() == 4);
+  CHECK(ground_kitchen(model2, det2, apart).scene.object_points.size() == 4);
 }
 
 TEST_CASE("sibling groups become objects with distinct names, and repeated parts merge") {
@@ -517,7 +505,7 @@ TEST_CASE("options that would reuse interaction point ids are refused") {
   truth_detector detector{kitchen().scene};
   VpgOptions o;
   o.max_marks = 100;
-  CHECK_THROWS_WITH_AS((void)ground(model, detector, o), "VPG options: max_marks (100) must be below id_stride (100)", error);
+  CHECK_THROWS_WITH_AS((void)ground_kitchen(model, detector, o), "VPG options: max_marks (100) must be below id_stride (100)", error);
 }
 
 TEST_CASE("view_set picks the nearest view that sees the point unoccluded") {

@@ -13,6 +13,7 @@
 #include "grounding/kitchen.hpp"
 #include "support/example_scenes.hpp"
 #include "support/loopback_server.hpp"
+#include "support/loopback_client.hpp"
 #include "support/loopback_model.hpp"
 #include "support/reading_model.hpp"
 #include "support/run_tool.hpp"
@@ -32,16 +33,7 @@ namespace {
 
 /// VPG over the kitchen with the perfect model and the detector fixture, as the VPG tests run it.
 const VpgResult& grounded_kitchen() {
-  static const VpgResult r = [] {
-    const Kitchen& k = kitchen();
-    scripted_model model;
-    truth_detector detector{k.scene};
-    k.configure(detector);
-    model.otherwise([&k](const ChatRequest& q) { return k.answer(q); });
-    view_set views = k.local_views();
-    depth_raycaster rc{DepthSettings{}};
-    return ground_scene(Kitchen::info(), k.overview_view(), views, model, detector, rc, VpgOptions{});
-  }();
+  static const VpgResult r = ground_kitchen();
   return r;
 }
 
@@ -53,31 +45,6 @@ Scene generated_scene_from_file() {
   return io::load_scene(path);
 }
 
-/// "open the microwave and press its button" on the generated kitchen: pull the handle (left hand when the
-/// zone allows), then press the button (left preferred: the zone decides).
-reading_script microwave_script() {
-  reading_script s;
-  s.subgoals.push_back({"microwave", "open the microwave door", "pull a handle to open a door",
-                        {{"microwave", "handle", Primitive::pull, Hand::left}}});
-  s.subgoals.push_back({"microwave", "press the microwave button", "press a button",
-                        {{"microwave", "button", Primitive::press, Hand::left}}});
-  return s;
-}
-
-OpenAIClientOptions loopback_options(const std::string& base_url) {
-  OpenAIClientOptions o;
-  o.base_url = base_url;
-  o.model = "loopback-model";
-  o.api_key_env = "";
-  o.connect_timeout = 2000ms;
-  o.total_timeout = 5000ms;
-  o.retry.max_attempts = 2;
-  o.retry.base = 5ms;
-  o.retry.cap = 20ms;
-  o.retry.max_server_wait = 200ms;
-  o.jitter_seed = 1;
-  return o;
-}
 
 constexpr const char* microwave_task = "open the microwave and press its button";
 
@@ -86,7 +53,7 @@ PlannerResult plan_over_http(const Scene& scene, const std::string& task, std::s
                              std::size_t* requests = nullptr) {
   loopback_server server;
   serve_fixture_model(server, model);
-  openai_client client(loopback_options(server.base_url()));
+  openai_client client(loopback_client_options(server.base_url()));
   basic_planner planner(client, example_skills(), HashingEmbedder{}, SceneNavigator{});
   PlannerResult r = planner.plan(scene, task);
   if (requests) *requests = server.request_count();

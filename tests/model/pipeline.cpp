@@ -9,6 +9,7 @@
 #include <bimanual/planning/planner.hpp>
 
 #include "support/example_scenes.hpp"
+#include "support/loopback_client.hpp"
 #include "support/loopback_model.hpp"
 #include "support/loopback_server.hpp"
 
@@ -61,20 +62,6 @@ struct oracle_server {
   }
 };
 
-OpenAIClientOptions client_options(const std::string& base_url) {
-  OpenAIClientOptions o;
-  o.base_url = base_url;
-  o.model = "loopback-model";
-  o.api_key_env = "";
-  o.connect_timeout = 2000ms;
-  o.total_timeout = 5000ms;
-  o.retry.max_attempts = 3;
-  o.retry.base = 5ms;
-  o.retry.cap = 20ms;
-  o.retry.max_server_wait = 200ms;
-  o.jitter_seed = 1;
-  return o;
-}
 
 /// Plans `task` of `s` with the model at `base_url`, verified by the scene's world truth.
 PlannerResult plan_over_http(const example_scene& s, const std::string& task, const OpenAIClientOptions& o,
@@ -96,7 +83,7 @@ TEST_CASE("every example task is planned over HTTP from the oracle's answers, ve
     CAPTURE(t.task);
     const example_scene s = load_example_scene(t.scene);
     oracle_server srv(s, t.task);
-    const PlannerResult r = plan_over_http(s, t.task, client_options(srv.server.base_url()));
+    const PlannerResult r = plan_over_http(s, t.task, loopback_client_options(srv.server.base_url()));
     REQUIRE_MESSAGE(r.ok(), r.message);
     CHECK(r.goal_judged);
     CHECK(r.trace.repair_count() == 0);
@@ -133,7 +120,7 @@ TEST_CASE("adversarial answers over HTTP are repaired into a valid plan") {
     CAPTURE(to_string(c.kind));
     oracle_server srv(store(), c.task);
     srv.faults[c.stage] = c.kind;
-    const PlannerResult r = plan_over_http(store(), c.task, client_options(srv.server.base_url()));
+    const PlannerResult r = plan_over_http(store(), c.task, loopback_client_options(srv.server.base_url()));
     REQUIRE_MESSAGE(r.ok(), r.message);
     REQUIRE(srv.injected.size() == 1);
     CHECK(r.trace.repair_count() == 1);
@@ -147,7 +134,7 @@ TEST_CASE("an inverted pour over HTTP is caught by affordance_mismatch and repai
   const example_scene cafe = load_example_scene("cafe");
   oracle_server srv(cafe, "pour a tea");
   srv.faults["bimanual_tuples"] = FaultKind::inverted_pour;
-  const PlannerResult r = plan_over_http(cafe, "pour a tea", client_options(srv.server.base_url()));
+  const PlannerResult r = plan_over_http(cafe, "pour a tea", loopback_client_options(srv.server.base_url()));
   REQUIRE_MESSAGE(r.ok(), r.message);
   REQUIRE(srv.injected.size() == 1);
   std::string rejection;
@@ -161,7 +148,7 @@ TEST_CASE("transport trouble over HTTP: retried statuses plan, fatal ones end cl
     ScriptedResponse busy = failure(429, "Rate limit reached", "requests", "rate_limit_exceeded");
     busy.headers.emplace_back("Retry-After", "0");
     srv.server.script("/v1/chat/completions", busy);
-    const PlannerResult r = plan_over_http(store(), "heat a lunch box", client_options(srv.server.base_url()));
+    const PlannerResult r = plan_over_http(store(), "heat a lunch box", loopback_client_options(srv.server.base_url()));
     REQUIRE_MESSAGE(r.ok(), r.message);
     CHECK(r.trace.retries() == 1);
     CHECK(r.trace.calls[0].response->attempts == 2);
@@ -169,7 +156,7 @@ TEST_CASE("transport trouble over HTTP: retried statuses plan, fatal ones end cl
   SUBCASE("500 then success") {
     oracle_server srv(store(), "heat a lunch box");
     srv.server.script("/v1/chat/completions", failure(500, "internal error", "server_error"));
-    const PlannerResult r = plan_over_http(store(), "heat a lunch box", client_options(srv.server.base_url()));
+    const PlannerResult r = plan_over_http(store(), "heat a lunch box", loopback_client_options(srv.server.base_url()));
     REQUIRE_MESSAGE(r.ok(), r.message);
     CHECK(r.trace.retries() == 1);
   }
@@ -177,7 +164,7 @@ TEST_CASE("transport trouble over HTTP: retried statuses plan, fatal ones end cl
     oracle_server srv(store(), "heat a lunch box");
     srv.server.script("/v1/chat/completions", failure(401, "Incorrect API key provided", "invalid_request_error",
                                                       "invalid_api_key"));
-    const PlannerResult r = plan_over_http(store(), "heat a lunch box", client_options(srv.server.base_url()));
+    const PlannerResult r = plan_over_http(store(), "heat a lunch box", loopback_client_options(srv.server.base_url()));
     CHECK(r.failure == PlanFailure::model_unavailable);
     CHECK(r.message.find("401") != std::string::npos);
     CHECK(r.message.find("Incorrect API key") != std::string::npos);
@@ -190,7 +177,7 @@ TEST_CASE("transport trouble over HTTP: retried statuses plan, fatal ones end cl
       slow.delay = 3000ms;
       srv.server.script("/v1/chat/completions", slow);
     }
-    OpenAIClientOptions o = client_options(srv.server.base_url());
+    OpenAIClientOptions o = loopback_client_options(srv.server.base_url());
     o.total_timeout = 200ms;
     const PlannerResult r = plan_over_http(store(), "heat a lunch box", o);
     CHECK(r.failure == PlanFailure::model_unavailable);
@@ -201,7 +188,7 @@ TEST_CASE("transport trouble over HTTP: retried statuses plan, fatal ones end cl
     ScriptedResponse slow = ok_text("{}");
     slow.delay = 3000ms;
     srv.server.script("/v1/chat/completions", slow);
-    OpenAIClientOptions o = client_options(srv.server.base_url());
+    OpenAIClientOptions o = loopback_client_options(srv.server.base_url());
     o.total_timeout = 1500ms; // far below the 3 s delay, far above a prompt answer even under sanitizers
     const PlannerResult r = plan_over_http(store(), "heat a lunch box", o);
     REQUIRE_MESSAGE(r.ok(), r.message);
@@ -211,7 +198,7 @@ TEST_CASE("transport trouble over HTTP: retried statuses plan, fatal ones end cl
     ScriptedResponse cut = ok_text(R"({"subgoals": []})");
     cut.truncate_after = 10;
     srv.server.script("/v1/chat/completions", cut);
-    const PlannerResult r = plan_over_http(store(), "heat a lunch box", client_options(srv.server.base_url()));
+    const PlannerResult r = plan_over_http(store(), "heat a lunch box", loopback_client_options(srv.server.base_url()));
     REQUIRE_MESSAGE(r.ok(), r.message);
     CHECK(r.trace.retries() == 1);
   }
@@ -221,12 +208,12 @@ TEST_CASE("transport trouble over HTTP: retried statuses plan, fatal ones end cl
     b.content = R"({"subgoals": [{"object_point": 3)";
     b.finish_reason = "length";
     srv.server.script("/v1/chat/completions", ok(b));
-    const PlannerResult r = plan_over_http(store(), "heat a lunch box", client_options(srv.server.base_url()));
+    const PlannerResult r = plan_over_http(store(), "heat a lunch box", loopback_client_options(srv.server.base_url()));
     REQUIRE_MESSAGE(r.ok(), r.message);
     CHECK(r.trace.calls[0].rejection.find("token limit") != std::string::npos);
   }
   SUBCASE("connection refused ends the run as model_unavailable") {
-    const PlannerResult r = plan_over_http(store(), "heat a lunch box", client_options(refused_url()));
+    const PlannerResult r = plan_over_http(store(), "heat a lunch box", loopback_client_options(refused_url()));
     CHECK(r.failure == PlanFailure::model_unavailable);
     CHECK_FALSE(r.message.empty());
   }

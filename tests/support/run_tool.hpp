@@ -3,7 +3,8 @@
 /// Running the built command-line programs from a test suite: the program is found next to the suite
 /// (`<build>/tests/<suite>` -> `<build>/tools/<name>`), run through the shell with every argument quoted,
 /// bounded by coreutils' `timeout` when it is installed, and its standard output, standard error and exit
-/// status are captured. `scratch_dir` is a fresh folder removed at the end of the test.
+/// status are captured. `scratch_dir` is a fresh folder removed at the end of the test; `read_whole_file`,
+/// `write_whole_file` and `non_empty_lines` read and write what the programs use and give.
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -101,6 +102,15 @@ inline constexpr int tool_time_limit_seconds = 300;
   r.out = read_whole_file(out);
   r.err = read_whole_file(err);
   return r;
+}
+
+/// The lines of `text` that are not empty, in order (a program's output read line by line).
+[[nodiscard]] inline std::vector<std::string> non_empty_lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty()) out.push_back(line);
+  return out;
 }
 
 /// True when `s` contains `part`.

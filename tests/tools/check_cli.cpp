@@ -2,94 +2,31 @@
 // The program is found next to this suite: <build>/tests/bimanual_tests_tools -> <build>/tools/bimanual-check.
 #include <bimanual/core/violation.hpp>
 
+#include "support/run_tool.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 namespace fs = std::filesystem;
+using namespace bimanual::test;
 
 namespace {
 
-fs::path tool_path() {
-  const fs::path self = fs::read_symlink("/proc/self/exe");
-  return self.parent_path().parent_path() / "tools" / "bimanual-check";
-}
+fs::path tool_path() { return built_tool("bimanual-check"); }
 
 fs::path examples_dir() { return fs::path(BIMANUAL_SOURCE_DIR) / "examples"; }
 
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'')
-      out += "'\\''";
-    else
-      out += c;
-  }
-  return out + "'";
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// A scratch folder removed at the end of the test.
-struct scratch {
-  fs::path dir;
-  scratch() {
-    static int made = 0;
-    dir = fs::temp_directory_path() /
-          ("bimanual_check_cli_" + std::to_string(::getpid()) + "_" + std::to_string(made++));
-    fs::create_directories(dir);
-  }
-  ~scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  scratch(const scratch&) = delete;
-  scratch& operator=(const scratch&) = delete;
-};
-
-struct Run {
-  int status = -1;
-  std::string out;
-  std::string err;
-  std::vector<std::string> lines; ///< stdout split into lines
-};
-
-/// Runs the tool with `args` (already quoted), capturing both output streams.
-Run run(const std::string& args) {
-  scratch tmp;
-  const fs::path out = tmp.dir / "stdout", err = tmp.dir / "stderr";
-  const std::string cmd = quoted(tool_path().string()) + " " + args + " >" + quoted(out.string()) + " 2>" +
-                          quoted(err.string());
-  const int raw = std::system(cmd.c_str());
-  Run r;
-  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
-  r.out = read_file(out);
-  r.err = read_file(err);
-  std::istringstream lines(r.out);
-  for (std::string line; std::getline(lines, line);)
-    if (!line.empty()) r.lines.push_back(line);
-  return r;
-}
+tool_run run(const std::vector<std::string>& args) { return run_tool("bimanual-check", args); }
 
 /// The scene file a plan names in its "scene" field (scene name == file stem under examples/scenes).
 fs::path scene_for(const fs::path& plan) {
-  const auto j = nlohmann::json::parse(read_file(plan));
+  const auto j = nlohmann::json::parse(read_whole_file(plan));
   return examples_dir() / "scenes" / (j.at("scene").get<std::string>() + ".json");
 }
 
@@ -103,8 +40,8 @@ std::vector<fs::path> plans_in(const std::string& folder) {
   return out;
 }
 
-Run check(const fs::path& scene, const fs::path& plan) {
-  return run("--scene " + quoted(scene.string()) + " --plan " + quoted(plan.string()));
+tool_run check(const fs::path& scene, const fs::path& plan) {
+  return run({"--scene", scene.string(), "--plan", plan.string()});
 }
 
 const fs::path store_scene = examples_dir() / "scenes" / "convenience_store.json";
@@ -122,7 +59,7 @@ TEST_CASE("bimanual-check passes every good example plan") {
   CHECK(plans.size() >= 2);
   for (const auto& plan : plans) {
     INFO(plan.string());
-    const Run r = check(scene_for(plan), plan);
+    const tool_run r = check(scene_for(plan), plan);
     CHECK(r.status == 0);
     CHECK(r.out.empty());
     CHECK(r.err.empty());
@@ -137,10 +74,11 @@ TEST_CASE("bimanual-check flags every bad example plan with exactly the code it 
     const std::string code = plan.stem().string();
     INFO(plan.string());
     CHECK(bimanual::parse_violation_code(code).has_value());
-    const Run r = check(scene_for(plan), plan);
+    const tool_run r = check(scene_for(plan), plan);
     CHECK(r.status == 1);
-    CHECK(!r.lines.empty());
-    for (const auto& line : r.lines) {
+    const std::vector<std::string> lines = non_empty_lines(r.out);
+    CHECK(!lines.empty());
+    for (const auto& line : lines) {
       INFO(line);
       const auto j = nlohmann::json::parse(line, nullptr, false);
       CHECK(j.is_object());
@@ -166,24 +104,24 @@ TEST_CASE("every core violation code has a bad example plan") {
 
 TEST_CASE("bimanual-check exits 2 with the loader's message for a malformed plan") {
   REQUIRE_MESSAGE(fs::is_regular_file(tool_path()), "bimanual-check is not built: " << tool_path().string());
-  scratch tmp;
-  const fs::path bad_type = tmp.dir / "bad_type.json";
-  std::ofstream(bad_type) << R"({"format": "bimanual-plan/1", "scene": "convenience_store", "subgoals": 3})";
-  Run r = check(store_scene, bad_type);
+  scratch_dir tmp("check_cli");
+  const fs::path bad_type = tmp.file("bad_type.json");
+  write_whole_file(bad_type, R"({"format": "bimanual-plan/1", "scene": "convenience_store", "subgoals": 3})");
+  tool_run r = check(store_scene, bad_type);
   CHECK(r.status == 2);
   CHECK(r.out.empty());
   CHECK(r.err.find(bad_type.string()) != std::string::npos);
   CHECK(r.err.find("$.subgoals") != std::string::npos);
 
-  const fs::path not_json = tmp.dir / "not_json.json";
-  std::ofstream(not_json) << "{\"format\": \"bimanual-plan/1\", ";
+  const fs::path not_json = tmp.file("not_json.json");
+  write_whole_file(not_json, "{\"format\": \"bimanual-plan/1\", ");
   r = check(store_scene, not_json);
   CHECK(r.status == 2);
   CHECK(r.err.find(not_json.string()) != std::string::npos);
 
-  const fs::path bad_primitive = tmp.dir / "bad_primitive.json";
-  std::ofstream(bad_primitive) << R"({"format": "bimanual-plan/1", "subgoals": [{"object_point": 3, "goal": "g",
-    "tuples": [{"right": {"action": "teleport", "point": 31}, "left": {"action": "idle", "point": null}}]}]})";
+  const fs::path bad_primitive = tmp.file("bad_primitive.json");
+  write_whole_file(bad_primitive, R"({"format": "bimanual-plan/1", "subgoals": [{"object_point": 3, "goal": "g",
+    "tuples": [{"right": {"action": "teleport", "point": 31}, "left": {"action": "idle", "point": null}}]}]})");
   r = check(store_scene, bad_primitive);
   CHECK(r.status == 2);
   CHECK(r.err.find("$.subgoals[0].tuples[0].right") != std::string::npos);
@@ -193,7 +131,7 @@ TEST_CASE("bimanual-check exits 2 for a missing file") {
   REQUIRE_MESSAGE(fs::is_regular_file(tool_path()), "bimanual-check is not built: " << tool_path().string());
   const fs::path good = examples_dir() / "plans" / "good" / "heat_a_lunch_box.json";
   const fs::path missing = examples_dir() / "plans" / "no_such_plan.json";
-  Run r = check(store_scene, missing);
+  tool_run r = check(store_scene, missing);
   CHECK(r.status == 2);
   CHECK(r.err.find("no_such_plan.json") != std::string::npos);
   r = check(examples_dir() / "scenes" / "no_such_scene.json", good);
@@ -204,34 +142,34 @@ TEST_CASE("bimanual-check exits 2 for a missing file") {
 TEST_CASE("bimanual-check exits 2 for usage errors and 0 for --help") {
   REQUIRE_MESSAGE(fs::is_regular_file(tool_path()), "bimanual-check is not built: " << tool_path().string());
   const fs::path good = examples_dir() / "plans" / "good" / "heat_a_lunch_box.json";
-  Run r = run("--plan " + quoted(good.string()));
+  tool_run r = run({"--plan", good.string()});
   CHECK(r.status == 2);
   CHECK(r.err.find("usage:") != std::string::npos);
-  r = run("--scene " + quoted(store_scene.string()) + " --plan " + quoted(good.string()) + " --frobnicate");
+  r = run({"--scene", store_scene.string(), "--plan", good.string(), "--frobnicate"});
   CHECK(r.status == 2);
   CHECK(r.err.find("--frobnicate") != std::string::npos);
-  r = run("--scene " + quoted(store_scene.string()) + " --plan");
+  r = run({"--scene", store_scene.string(), "--plan"});
   CHECK(r.status == 2);
-  r = run("--help");
+  r = run({"--help"});
   CHECK(r.status == 0);
   CHECK(r.out.find("usage: bimanual-check") != std::string::npos);
-  r = run("--scene=" + quoted(store_scene.string()) + " --plan=" + quoted(good.string()));
+  r = run({"--scene=" + store_scene.string(), "--plan=" + good.string()});
   CHECK(r.status == 0);
 }
 
 TEST_CASE("bimanual-check --stop-at-first reports only the first violating tuple") {
   REQUIRE_MESSAGE(fs::is_regular_file(tool_path()), "bimanual-check is not built: " << tool_path().string());
-  scratch tmp;
-  const fs::path plan = tmp.dir / "two_faults.json";
-  std::ofstream(plan) << R"({"format": "bimanual-plan/1", "scene": "convenience_store", "subgoals": [
+  scratch_dir tmp("check_cli");
+  const fs::path plan = tmp.file("two_faults.json");
+  write_whole_file(plan, R"({"format": "bimanual-plan/1", "scene": "convenience_store", "subgoals": [
     {"object_point": 3, "goal": "grab", "tuples": [
       {"right": {"action": "grasp", "point": 33}, "left": {"action": "idle", "point": null}},
-      {"right": {"action": "idle", "point": null}, "left": {"action": "grasp", "point": 999}}]}]})";
-  Run all = check(store_scene, plan);
+      {"right": {"action": "idle", "point": null}, "left": {"action": "grasp", "point": 999}}]}]})");
+  tool_run all = check(store_scene, plan);
   CHECK(all.status == 1);
-  CHECK(all.lines.size() == 2);
-  Run first = run("--stop-at-first --scene " + quoted(store_scene.string()) + " --plan " + quoted(plan.string()));
+  CHECK(non_empty_lines(all.out).size() == 2);
+  tool_run first = run({"--stop-at-first", "--scene", store_scene.string(), "--plan", plan.string()});
   CHECK(first.status == 1);
-  CHECK(first.lines.size() == 1);
+  CHECK(non_empty_lines(first.out).size() == 1);
   CHECK(first.out.find("zone_violation") != std::string::npos);
 }

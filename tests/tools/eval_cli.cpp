@@ -1,74 +1,25 @@
 // Runs the built bimanual-eval program over the example scenes: the exact planner succeeds on every scene-task
 // with the optimal Op.; the JSON form says the same; bad input exits 2.
 // The program is found next to this suite: <build>/tests/bimanual_tests_tools -> <build>/tools/bimanual-eval.
+#include "support/run_tool.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <doctest/doctest.h>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
+using namespace bimanual::test;
 
 namespace {
 
-fs::path eval_tool() { return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "tools" / "bimanual-eval"; }
+fs::path eval_tool() { return built_tool("bimanual-eval"); }
 fs::path scenes_dir() { return fs::path(BIMANUAL_SOURCE_DIR) / "examples" / "scenes"; }
 
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct scratch {
-  fs::path dir;
-  scratch() {
-    static int made = 0;
-    dir = fs::temp_directory_path() / ("bimanual_eval_cli_" + std::to_string(::getpid()) + "_" + std::to_string(made++));
-    fs::create_directories(dir);
-  }
-  ~scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  scratch(const scratch&) = delete;
-  scratch& operator=(const scratch&) = delete;
-};
-
-struct Run {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-Run run(const std::string& args) {
-  scratch tmp;
-  const fs::path out = tmp.dir / "stdout", err = tmp.dir / "stderr";
-  const std::string cmd =
-      quoted(eval_tool().string()) + " " + args + " >" + quoted(out.string()) + " 2>" + quoted(err.string());
-  const int raw = std::system(cmd.c_str());
-  Run r;
-  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
-  r.out = read_file(out);
-  r.err = read_file(err);
-  return r;
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+tool_run run(const std::vector<std::string>& args) { return run_tool("bimanual-eval", args); }
 
 } // namespace
 
@@ -79,7 +30,7 @@ TEST_CASE("bimanual-eval is built next to the test suite") {
 
 TEST_CASE("bimanual-eval prints Table I with 100% success for the exact planner") {
   REQUIRE(fs::is_regular_file(eval_tool()));
-  const Run r = run("--scenes " + quoted(scenes_dir().string()));
+  const tool_run r = run({"--scenes", scenes_dir().string()});
   INFO(r.out << r.err);
   CHECK(r.status == 0);
   CHECK(contains(r.out, "Scene-Task"));
@@ -94,7 +45,7 @@ TEST_CASE("bimanual-eval prints Table I with 100% success for the exact planner"
 }
 
 TEST_CASE("bimanual-eval --json reports every trial, the mean Op. and the optimal Op. per task") {
-  const Run r = run("--scenes " + quoted(scenes_dir().string()) + " --trials 2 --json");
+  const tool_run r = run({"--scenes", scenes_dir().string(), "--trials", "2", "--json"});
   REQUIRE(r.status == 0);
   const nlohmann::json j = nlohmann::json::parse(r.out);
   CHECK(j.at("format") == "bimanual-eval/1");
@@ -121,9 +72,9 @@ TEST_CASE("bimanual-eval --json reports every trial, the mean Op. and the optima
 }
 
 TEST_CASE("bimanual-eval counts a planner's failures: a task with no plan is a failed trial") {
-  scratch tmp;
-  fs::copy_file(fs::path(BIMANUAL_SOURCE_DIR) / "tests" / "data" / "search" / "out_of_reach.json", tmp.dir / "out_of_reach.json");
-  const Run r = run("--scenes " + quoted(tmp.dir.string()) + " --json");
+  scratch_dir tmp("eval_cli");
+  fs::copy_file(fs::path(BIMANUAL_SOURCE_DIR) / "tests" / "data" / "search" / "out_of_reach.json", tmp.file("out_of_reach.json"));
+  const tool_run r = run({"--scenes", tmp.path().string(), "--json"});
   CHECK(r.status == 1);
   const nlohmann::json j = nlohmann::json::parse(r.out);
   REQUIRE(j.at("rows").size() == 4);
@@ -134,15 +85,15 @@ TEST_CASE("bimanual-eval counts a planner's failures: a task with no plan is a f
 }
 
 TEST_CASE("bimanual-eval rejects bad input and exits 2") {
-  scratch tmp;
-  CHECK(run("--scenes " + quoted((tmp.dir / "nothing_here").string())).status == 2);
-  CHECK(run("--scenes " + quoted(tmp.dir.string())).status == 2); // a folder without scenes with tasks
-  std::ofstream(tmp.dir / "broken.json") << "{ not json";
-  const Run broken = run("--scenes " + quoted(tmp.dir.string()));
+  scratch_dir tmp("eval_cli");
+  CHECK(run({"--scenes", tmp.file("nothing_here").string()}).status == 2);
+  CHECK(run({"--scenes", tmp.path().string()}).status == 2); // a folder without scenes with tasks
+  write_whole_file(tmp.file("broken.json"), "{ not json");
+  const tool_run broken = run({"--scenes", tmp.path().string()});
   CHECK(broken.status == 2);
   CHECK(contains(broken.err, "broken.json"));
-  CHECK(run("--scenes " + quoted(scenes_dir().string()) + " --trials 0").status == 2);
-  CHECK(run("--scenes " + quoted(scenes_dir().string()) + " --planner nonsense").status == 2);
-  CHECK(run("").status == 2);
-  CHECK(run("--help").status == 0);
+  CHECK(run({"--scenes", scenes_dir().string(), "--trials", "0"}).status == 2);
+  CHECK(run({"--scenes", scenes_dir().string(), "--planner", "nonsense"}).status == 2);
+  CHECK(run({}).status == 2);
+  CHECK(run({"--help"}).status == 0);
 }

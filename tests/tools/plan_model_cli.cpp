@@ -70,28 +70,6 @@ reading_script convenience_script() {
   return s;
 }
 
-/// "open the microwave and press its button" on the generated kitchen.
-reading_script kitchen_script() {
-  reading_script s;
-  s.subgoals.push_back({"microwave", "open the microwave door", "pull a handle to open a door",
-                        {{"microwave", "handle", Primitive::pull, Hand::left}}});
-  s.subgoals.push_back({"microwave", "press the microwave button", "press a button",
-                        {{"microwave", "button", Primitive::press, Hand::left}}});
-  return s;
-}
-
-/// The kitchen scene VPG generates from the renderings (perfect vision model, detector fixture).
-VpgResult ground_kitchen() {
-  const Kitchen& k = kitchen();
-  scripted_model model;
-  truth_detector detector{k.scene};
-  k.configure(detector);
-  model.otherwise([&k](const ChatRequest& q) { return k.answer(q); });
-  view_set views = k.local_views();
-  depth_raycaster rc{DepthSettings{}};
-  return ground_scene(Kitchen::info(), k.overview_view(), views, model, detector, rc, VpgOptions{});
-}
-
 } // namespace
 
 TEST_CASE("bimanual-plan --model-url plans over HTTP, records a cassette and replays it bit for bit") {
@@ -226,7 +204,7 @@ TEST_CASE("bimanual-plan plans on the kitchen scene VPG generated, through --mod
   const VpgResult grounded = ground_kitchen();
   save_grounded_scene(scene_file, grounded);
   loopback_server server;
-  auto model = std::make_shared<reading_fixture_model>(kitchen_script());
+  auto model = std::make_shared<reading_fixture_model>(microwave_script());
   serve_fixture_model(server, model);
   const std::string out = tmp.file("plan.json").string();
   const tool_run r = plan({"--scene", scene_file, "--task", "open the microwave and press its button", "--model-url",
