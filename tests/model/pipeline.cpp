@@ -51,13 +51,7 @@ struct oracle_server {
           injected.emplace_back(to_string(f->second));
           faults.erase(f);
         }
-      ChatBody b;
-      b.content = a.text;
-      b.finish_reason = a.finish_reason;
-      b.prompt_tokens = a.usage.prompt_tokens;
-      b.completion_tokens = a.usage.completion_tokens;
-      b.cached_tokens = a.usage.prompt_tokens / 2;
-      return ok(b);
+      return chat_answer(a);
     });
   }
 };

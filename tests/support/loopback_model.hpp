@@ -47,6 +47,17 @@ namespace bimanual::test {
   return r;
 }
 
+/// The wire body of `a` as a server sends it; half its prompt tokens are reported as cached.
+[[nodiscard]] inline ScriptedResponse chat_answer(const ChatResponse& a) {
+  ChatBody b;
+  b.content = a.text;
+  b.finish_reason = a.finish_reason;
+  b.prompt_tokens = a.usage.prompt_tokens;
+  b.completion_tokens = a.usage.completion_tokens;
+  b.cached_tokens = a.usage.prompt_tokens / 2;
+  return ok(b);
+}
+
 /// Answers `/v1/chat/completions` of `server` from `model` (any fixture `ModelClient`, shared with the caller
 /// and called under one lock). Half the prompt tokens are reported as cached. A model that throws gets a 400
 /// answer carrying its message, so the client reports why instead of retrying.
@@ -58,14 +69,7 @@ void serve_fixture_model(loopback_server& server, std::shared_ptr<Model> model) 
     try {
       const ChatRequest r = chat_request_from_wire(req.json());
       std::lock_guard<std::mutex> guard(*lock);
-      const ChatResponse a = model->chat(r);
-      ChatBody b;
-      b.content = a.text;
-      b.finish_reason = a.finish_reason;
-      b.prompt_tokens = a.usage.prompt_tokens;
-      b.completion_tokens = a.usage.completion_tokens;
-      b.cached_tokens = a.usage.prompt_tokens / 2;
-      return ok(b);
+      return chat_answer(model->chat(r));
     } catch (const std::exception& e) {
       return failure(400, e.what(), "invalid_request_error");
     }

@@ -16,7 +16,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cctype>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -80,16 +79,7 @@ class reading_fixture_model {
       case ed::stage::tuples: answer = tuples(text, repair); break;
       case ed::stage::unknown: break;
     }
-    ChatResponse out;
-    out.text = answer.dump();
-    out.finish_reason = "stop";
-    out.model = "reading-fixture";
-    out.id = "reading-" + std::to_string(++calls_);
-    out.structured = StructuredOutput::json_schema;
-    out.usage.prompt_tokens = ed::estimate_prompt_tokens(request);
-    out.usage.completion_tokens = ed::estimate_tokens(out.text.size());
-    out.usage.total_tokens = out.usage.prompt_tokens + out.usage.completion_tokens;
-    return out;
+    return ed::fixture_response(answer.dump(), request, "reading-fixture", ++calls_);
   }
 
  private:
@@ -200,7 +190,7 @@ class reading_fixture_model {
       for (const reading_step& step : script_.subgoals[k].steps) {
         std::vector<const eval_detail::listed_point*> found;
         for (const auto& p : listed)
-          if (eval_detail::iequals(p.object, step.object) && eval_detail::iequals(p.part, step.part)) found.push_back(&p);
+          if (iequals(p.object, step.object) && iequals(p.part, step.part)) found.push_back(&p);
         if (found.size() != 1) {
           std::string ids;
           for (const auto& p : listed) ids += (ids.empty() ? "" : ", ") + std::to_string(p.id);

@@ -430,7 +430,7 @@ inline const std::array<std::string_view, 6> invented_skills{
       std::vector<std::string_view> names;
       for (std::string_view n : invented_skills)
         if (std::none_of(c.candidates.begin(), c.candidates.end(),
-                         [&](const std::string& k) { return eval_detail::iequals(k, n); }))
+                         [&](const std::string& k) { return iequals(k, n); }))
           names.push_back(n);
       if (names.empty()) return std::nullopt;
       a["skill"] = std::string(names[pick(rng, names.size())]);

@@ -81,15 +81,7 @@ class OracleModel {
       case eval_detail::stage::tuples: answer = tuples(text, repair); break;
       case eval_detail::stage::unknown: break;
     }
-    ChatResponse out;
-    out.text = answer.dump();
-    out.finish_reason = "stop";
-    out.model = "oracle";
-    out.id = "oracle-" + std::to_string(++calls_);
-    out.structured = StructuredOutput::json_schema;
-    out.usage.prompt_tokens = eval_detail::estimate_prompt_tokens(request);
-    out.usage.completion_tokens = eval_detail::estimate_tokens(out.text.size());
-    out.usage.total_tokens = out.usage.prompt_tokens + out.usage.completion_tokens;
+    ChatResponse out = eval_detail::fixture_response(answer.dump(), request, "oracle", ++calls_);
     out.usage.cached_tokens = cached_tokens(request);
     return out;
   }
@@ -228,7 +220,7 @@ class OracleModel {
       for (const std::string& e : entries) {
         const std::string name = eval_detail::candidate_name(e);
         // A skill name may itself hold ": "; compare the entry's start too.
-        if (eval_detail::iequals(name, skill) ||
+        if (iequals(name, skill) ||
             (eval_detail::istarts_with(e, skill) && (e.size() == skill.size() || e.compare(skill.size(), 2, ": ") == 0))) {
           choice = e.substr(0, skill.size());
           found = true;

@@ -7,10 +7,11 @@
 
 #include <bimanual/core/geometry.hpp>
 #include <bimanual/core/ids.hpp>
+#include <bimanual/core/points.hpp>
 #include <bimanual/model/concepts.hpp>
+#include <bimanual/planning/prompts.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
@@ -25,17 +26,12 @@ namespace bimanual::eval_detail {
 /// The three questions of the pipeline, by their schema names.
 enum class stage : unsigned char { goal_plan, skill_choice, tuples, unknown };
 
-/// The schema name of each stage.
-inline constexpr std::string_view goal_plan_schema = "bimanual_goal_plan";
-inline constexpr std::string_view skill_choice_schema = "bimanual_skill_choice";
-inline constexpr std::string_view tuples_schema = "bimanual_tuples";
-
 /// The stage a request's schema names (unknown without a schema or with another name).
 [[nodiscard]] inline stage stage_of(const ChatRequest& r) noexcept {
   if (!r.schema) return stage::unknown;
-  if (r.schema->name == goal_plan_schema) return stage::goal_plan;
-  if (r.schema->name == skill_choice_schema) return stage::skill_choice;
-  if (r.schema->name == tuples_schema) return stage::tuples;
+  if (r.schema->name == goal_plan_schema_name) return stage::goal_plan;
+  if (r.schema->name == skill_choice_schema_name) return stage::skill_choice;
+  if (r.schema->name == tuples_schema_name) return stage::tuples;
   return stage::unknown;
 }
 
@@ -84,14 +80,6 @@ inline constexpr std::string_view tuples_schema = "bimanual_tuples";
   for (std::string_view line : lines_of(text))
     if (line.starts_with(key)) return std::string(trim(line.substr(key.size())));
   return std::nullopt;
-}
-
-/// Equal ignoring ASCII case.
-[[nodiscard]] inline bool iequals(std::string_view a, std::string_view b) noexcept {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
-  return true;
 }
 
 /// `s` starts with `prefix`, ignoring ASCII case.
@@ -259,6 +247,22 @@ struct listed_point {
   std::size_t chars = 0;
   for (const Message& m : r.messages) chars += m.text().size();
   return estimate_tokens(chars);
+}
+
+/// A fixture model's answer `text` to `request`: finish reason "stop", structured output, the named model,
+/// id "<model>-<n>", and estimated token counts (no cached tokens).
+[[nodiscard]] inline ChatResponse fixture_response(std::string text, const ChatRequest& request, std::string_view model,
+                                                   std::size_t n) {
+  ChatResponse out;
+  out.text = std::move(text);
+  out.finish_reason = "stop";
+  out.model = std::string(model);
+  out.id = std::string(model) + "-" + std::to_string(n);
+  out.structured = StructuredOutput::json_schema;
+  out.usage.prompt_tokens = estimate_prompt_tokens(request);
+  out.usage.completion_tokens = estimate_tokens(out.text.size());
+  out.usage.total_tokens = out.usage.prompt_tokens + out.usage.completion_tokens;
+  return out;
 }
 
 } // namespace bimanual::eval_detail
